@@ -1,0 +1,1 @@
+//! wec-bem (under construction)

@@ -1,0 +1,1 @@
+//! wec-freq (under construction)

@@ -1,0 +1,20 @@
+//! Hydrodynamic coefficients of floating bodies (MODEL.md §2–3, §5–6).
+//!
+//! Every model downstream (frequency domain, time domain) speaks to the [`Hydrodynamics`]
+//! trait: coefficients as `n × n` matrices over the active degrees of freedom ([`Dof`]) of
+//! `N` bodies, whatever their source — the analytic heaving hemisphere, a table read from a
+//! file ([`HydroData`]), or the project's own boundary-element solver.
+
+pub mod data;
+pub mod dof;
+pub mod error;
+pub mod model;
+
+pub use data::HydroData;
+pub use dof::{BodyInfo, Dof, Mode};
+pub use error::HydroError;
+pub use model::Hydrodynamics;
+pub use wec_waves::Depth;
+
+/// Complex number type used for excitation and responses.
+pub use num_complex::Complex64;

@@ -1,0 +1,1 @@
+//! wec-time (under construction)

@@ -1,0 +1,29 @@
+//! Linear water waves for wave energy conversion (MODEL.md §1, §4).
+//!
+//! Conventions (MODEL.md §0): time factor `exp(+iωt)`, `z` up with `z = 0` the still free
+//! surface, SI units throughout (m, s, rad/s, kg/m³).
+
+/// Standard gravitational acceleration used by the chapter, g = 9.81 m/s² (MODEL.md §0).
+pub const GRAVITY: f64 = 9.81;
+
+/// Density of sea water used by default, ρ = 1025 kg/m³ (MODEL.md §0).
+pub const SEA_WATER_DENSITY: f64 = 1025.0;
+
+/// Water depth `h` [m]: infinite (deep water) or a finite positive depth.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Depth {
+    /// Deep water, `kh → ∞`.
+    Infinite,
+    /// Finite depth `h` in metres (> 0).
+    Finite(f64),
+}
+
+impl Depth {
+    /// `Some(h)` for finite depth, `None` for deep water.
+    pub fn finite(self) -> Option<f64> {
+        match self {
+            Depth::Infinite => None,
+            Depth::Finite(h) => Some(h),
+        }
+    }
+}
