@@ -3,6 +3,11 @@
 //! Conventions (MODEL.md §0): time factor `exp(+iωt)`, `z` up with `z = 0` the still free
 //! surface, SI units throughout (m, s, rad/s, kg/m³).
 
+pub mod dispersion;
+pub mod error;
+
+pub use error::WavesError;
+
 /// Standard gravitational acceleration used by the chapter, g = 9.81 m/s² (MODEL.md §0).
 pub const GRAVITY: f64 = 9.81;
 

@@ -1,0 +1,78 @@
+//! Error type of the `wec-waves` crate.
+//!
+//! Every error names the offending field, the value received and the allowed range, so that a
+//! caller (e.g. the CLI) can print it as is.
+
+use thiserror::Error;
+
+/// Errors returned by the validated constructors and the `try_` functions of this crate.
+#[derive(Debug, Error)]
+pub enum WavesError {
+    /// A numeric parameter is outside its allowed range (or is NaN / infinite).
+    #[error("invalid {field} = {value}: must be {allowed}")]
+    InvalidParameter {
+        /// Name of the field or argument, e.g. `"hs"` or `"omega[3]"`.
+        field: String,
+        /// The value received.
+        value: f64,
+        /// Human-readable allowed range, e.g. `"finite and > 0 m"`.
+        allowed: String,
+    },
+    /// A tabulated spectrum is structurally invalid (too few points, non-increasing ω, …).
+    #[error("invalid tabulated spectrum: {0}")]
+    InvalidTable(String),
+    /// A line of a CSV spectrum file could not be parsed.
+    #[error("CSV line {line}: {message}")]
+    Csv {
+        /// 1-based line number in the input.
+        line: usize,
+        /// What is wrong with that line.
+        message: String,
+    },
+    /// Reading a file or stream failed.
+    #[error("I/O error reading {what}: {source}")]
+    Io {
+        /// What was being read (a path or "reader").
+        what: String,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl WavesError {
+    /// Shorthand for [`WavesError::InvalidParameter`].
+    pub fn invalid(field: impl Into<String>, value: f64, allowed: impl Into<String>) -> Self {
+        WavesError::InvalidParameter {
+            field: field.into(),
+            value,
+            allowed: allowed.into(),
+        }
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn require_positive(field: &str, value: f64, unit: &str) -> Result<f64, WavesError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(WavesError::invalid(
+            field,
+            value,
+            format!("finite and > 0 {unit}"),
+        ))
+    }
+}
+
+/// Checks that `value` is finite and non-negative.
+pub(crate) fn require_non_negative(field: &str, value: f64, unit: &str) -> Result<f64, WavesError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(WavesError::invalid(
+            field,
+            value,
+            format!("finite and >= 0 {unit}"),
+        ))
+    }
+}
