@@ -3,10 +3,16 @@
 //! Conventions (MODEL.md §0): time factor `exp(+iωt)`, `z` up with `z = 0` the still free
 //! surface, SI units throughout (m, s, rad/s, kg/m³).
 
+pub mod components;
 pub mod dispersion;
 pub mod error;
+pub mod quadrature;
+pub mod rng;
+pub mod spectrum;
 
+pub use components::{discretise, discretise_with_phases, Discretisation, WaveComponents};
 pub use error::WavesError;
+pub use spectrum::{Bretschneider, Jonswap, PiersonMoskowitz, Spectrum, Tabulated};
 
 /// Standard gravitational acceleration used by the chapter, g = 9.81 m/s² (MODEL.md §0).
 pub const GRAVITY: f64 = 9.81;
