@@ -64,7 +64,13 @@ impl HydroData {
         if nw == 0 {
             return Err(HydroError::Invalid("no frequencies".into()));
         }
-        if self.omega.windows(2).any(|w| !(w[1] > w[0])) || self.omega[0] <= 0.0 {
+        if self
+            .omega
+            .windows(2)
+            .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+            || self.omega[0].is_nan()
+            || self.omega[0] <= 0.0
+        {
             return Err(HydroError::Invalid(
                 "frequencies must be positive and strictly ascending".into(),
             ));
