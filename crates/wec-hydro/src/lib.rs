@@ -8,11 +8,13 @@
 pub mod data;
 pub mod dof;
 pub mod error;
+pub mod hemisphere;
 pub mod model;
 
 pub use data::HydroData;
 pub use dof::{BodyInfo, Dof, Mode};
 pub use error::HydroError;
+pub use hemisphere::{added_mass_star, damping_star, Hemisphere};
 pub use model::Hydrodynamics;
 pub use wec_waves::Depth;
 
