@@ -1,1 +1,3 @@
 //! wec-time (under construction)
+
+pub mod hydraulic;

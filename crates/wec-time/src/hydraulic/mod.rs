@@ -1,0 +1,27 @@
+//! Hydraulic power take-off with gas accumulators, Coulomb damping and latching control
+//! (MODEL.md §7–8; chapter §3.7, Figs 3.14–3.26).
+//!
+//! - [`gas`]: the HP/LP isentropic gas accumulators (3.90–3.91), temperatures, stored energy;
+//! - [`circuit`]: ram, rectifying valves, machine flow laws (3.89, 3.97), losses and fluid
+//!   inertia (3.88), the Coulomb force `Φ = Sc (p1 − p2)` and the latching factor `R`;
+//! - [`thermal`]: the iteration on the entropy constants Θ_i that puts the time-averaged gas
+//!   temperatures at a target (300 K by default).
+//!
+//! Units: SI throughout (Pa, m³, kg, K, N, W); bar only in names that say so.
+
+pub mod circuit;
+pub mod error;
+pub mod gas;
+pub mod results;
+pub mod study;
+pub mod thermal;
+
+pub use circuit::{HydraulicConfig, MachineLaw, DEFAULT_MAX_PRESSURE};
+pub use error::HydraulicError;
+pub use gas::{
+    Accumulators, GasCharge, GasProperties, GasState, DEFAULT_GAS_TEMPERATURE, GAMMA_NITROGEN,
+    R_NITROGEN,
+};
+pub use results::{check_gas, HydraulicSample, RunRecorder, RunSummary};
+pub use study::{brent_maximize, optimize_control_g, par_grid, par_map, Maximum, Progress};
+pub use thermal::{solve_gas_charge, GasAverages, ThermalOptions, ThermalSolution};

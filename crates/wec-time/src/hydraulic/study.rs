@@ -1,0 +1,279 @@
+//! Control studies (chapter §3.7.5–3.7.6): the 1-D optimisation of the control parameter `G`
+//! for a given latching factor `R` (Fig. 3.17), and parallel grids over `(R, G)`
+//! (Figs 3.22–3.24) and over `(Φ/Hs, Te)` (Fig. 3.15).
+//!
+//! The functions here are generic over the simulation: they take a closure that runs one case
+//! and returns its result, so that they can be driven by any PTO and any sea state. Grids run
+//! in parallel with rayon; their output order is the input order whatever the thread count, so
+//! a seeded study is reproducible.
+
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use super::error::HydraulicError;
+
+/// Result of a 1-D maximisation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Maximum {
+    /// The maximising argument.
+    pub x: f64,
+    /// The maximum value.
+    pub value: f64,
+    /// Number of function evaluations.
+    pub evaluations: usize,
+}
+
+/// Maximise `f` on `[lo, hi]` by Brent's method (golden-section search with parabolic
+/// interpolation; Brent 1973, ch. 5), to a relative tolerance `rel_tol` in `x`.
+///
+/// `f` must be unimodal on the interval for the result to be the global maximum; errors of
+/// `f` are propagated.
+pub fn brent_maximize<F>(
+    mut f: F,
+    lo: f64,
+    hi: f64,
+    rel_tol: f64,
+    max_evaluations: usize,
+) -> Result<Maximum, HydraulicError>
+where
+    F: FnMut(f64) -> Result<f64, HydraulicError>,
+{
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(HydraulicError::out_of_range(
+            "optimiser bracket",
+            format!("[{lo}, {hi}]"),
+            "finite lo < hi",
+        ));
+    }
+    if !(rel_tol.is_finite() && rel_tol > 0.0) {
+        return Err(HydraulicError::out_of_range(
+            "optimiser tolerance",
+            rel_tol,
+            "a finite number > 0",
+        ));
+    }
+    // Minimise g = −f.
+    let golden = 0.5 * (3.0 - 5f64.sqrt());
+    let (mut a, mut b) = (lo, hi);
+    let mut x = a + golden * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = -f(x)?;
+    let (mut fw, mut fv) = (fx, fx);
+    let mut evals = 1usize;
+    let mut d: f64 = 0.0;
+    let mut e: f64 = 0.0;
+    while evals < max_evaluations {
+        let xm = 0.5 * (a + b);
+        let tol1 = rel_tol * x.abs() + 1e-300;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut use_golden = true;
+        if e.abs() > tol1 {
+            // Parabola through (v, fv), (w, fw), (x, fx).
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let etemp = e;
+            e = d;
+            if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = if xm >= x { tol1 } else { -tol1 };
+                }
+                use_golden = false;
+            }
+        }
+        if use_golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = golden * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else if d >= 0.0 {
+            x + tol1
+        } else {
+            x - tol1
+        };
+        let fu = -f(u)?;
+        evals += 1;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            v = w;
+            fv = fw;
+            w = x;
+            fw = fx;
+            x = u;
+            fx = fu;
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                v = w;
+                fv = fw;
+                w = u;
+                fw = fu;
+            } else if fu <= fv || v == x || v == w {
+                v = u;
+                fv = fu;
+            }
+        }
+    }
+    Ok(Maximum {
+        x,
+        value: -fx,
+        evaluations: evals,
+    })
+}
+
+/// Maximise `f(G)` over `G ∈ [g_lo, g_hi]` [s/kg] in `ln G` (the optimum of Figs 3.17 and
+/// 3.22–3.24 spans a decade), to a relative tolerance `rel_tol` in `G`.
+pub fn optimize_control_g<F>(
+    mut f: F,
+    g_lo: f64,
+    g_hi: f64,
+    rel_tol: f64,
+) -> Result<Maximum, HydraulicError>
+where
+    F: FnMut(f64) -> Result<f64, HydraulicError>,
+{
+    if !(g_lo > 0.0 && g_hi > g_lo && g_hi.is_finite()) {
+        return Err(HydraulicError::out_of_range(
+            "control-g bracket",
+            format!("[{g_lo}, {g_hi}]"),
+            "0 < lo < hi s/kg",
+        ));
+    }
+    let m = brent_maximize(|lg| f(lg.exp()), g_lo.ln(), g_hi.ln(), rel_tol, 60)?;
+    Ok(Maximum {
+        x: m.x.exp(),
+        value: m.value,
+        evaluations: m.evaluations,
+    })
+}
+
+/// Progress of a study: `(cases done, cases in total)`; called from worker threads.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+/// Evaluate `f(a_i, b_j)` on the grid `a × b` in parallel (rayon), reporting progress after
+/// each case. The result is row-major, `out[i][j] = f(a[i], b[j])`, independent of the
+/// thread count. The first error stops nothing else but is returned.
+pub fn par_grid<A, B, T, F>(
+    a: &[A],
+    b: &[B],
+    f: F,
+    progress: Option<Progress<'_>>,
+) -> Result<Vec<Vec<T>>, HydraulicError>
+where
+    A: Sync,
+    B: Sync,
+    T: Send,
+    F: Fn(&A, &B) -> Result<T, HydraulicError> + Sync,
+{
+    let total = a.len() * b.len();
+    let done = AtomicUsize::new(0);
+    let flat: Vec<Result<T, HydraulicError>> = (0..total)
+        .into_par_iter()
+        .map(|k| {
+            let r = f(&a[k / b.len()], &b[k % b.len()]);
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(p) = progress {
+                p(n, total);
+            }
+            r
+        })
+        .collect();
+    let mut out: Vec<Vec<T>> = Vec::with_capacity(a.len());
+    let mut it = flat.into_iter();
+    for _ in 0..a.len() {
+        let mut row = Vec::with_capacity(b.len());
+        for _ in 0..b.len() {
+            row.push(it.next().expect("grid size")?);
+        }
+        out.push(row);
+    }
+    Ok(out)
+}
+
+/// Evaluate `f(x_i)` for every `x_i` in parallel, in input order, with progress.
+pub fn par_map<A, T, F>(
+    xs: &[A],
+    f: F,
+    progress: Option<Progress<'_>>,
+) -> Result<Vec<T>, HydraulicError>
+where
+    A: Sync,
+    T: Send,
+    F: Fn(&A) -> Result<T, HydraulicError> + Sync,
+{
+    let total = xs.len();
+    let done = AtomicUsize::new(0);
+    xs.par_iter()
+        .map(|x| {
+            let r = f(x);
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(p) = progress {
+                p(n, total);
+            }
+            r
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brent_finds_a_parabola_maximum() {
+        let m = brent_maximize(|x| Ok(3.0 - (x - 1.3).powi(2)), 0.0, 5.0, 1e-8, 100).unwrap();
+        assert!((m.x - 1.3).abs() < 1e-6, "{m:?}");
+        assert!((m.value - 3.0).abs() < 1e-12);
+        assert!(m.evaluations < 30);
+    }
+
+    #[test]
+    fn optimize_g_in_log_space() {
+        // Maximum of x·exp(−x/x0) at x = x0.
+        let x0 = 2.5e-6;
+        let m = optimize_control_g(|g| Ok(g * (-g / x0).exp()), 1e-7, 1e-4, 1e-6).unwrap();
+        assert!((m.x / x0 - 1.0).abs() < 1e-4, "{m:?}");
+    }
+
+    #[test]
+    fn grid_is_ordered_and_complete() {
+        let a = [1.0, 2.0, 3.0];
+        let b = [10.0, 20.0];
+        let count = AtomicUsize::new(0);
+        let prog = |_: usize, total: usize| {
+            assert_eq!(total, 6);
+            count.fetch_add(1, Ordering::Relaxed);
+        };
+        let g = par_grid(&a, &b, |x, y| Ok(x * y), Some(&prog)).unwrap();
+        assert_eq!(
+            g,
+            vec![vec![10.0, 20.0], vec![20.0, 40.0], vec![30.0, 60.0]]
+        );
+        assert_eq!(count.load(Ordering::Relaxed), 6);
+    }
+
+    #[test]
+    fn bad_brackets_are_errors() {
+        assert!(brent_maximize(Ok, 1.0, 1.0, 1e-6, 10).is_err());
+        assert!(optimize_control_g(Ok, -1.0, 1.0, 1e-6).is_err());
+    }
+}

@@ -1,0 +1,166 @@
+//! Choice of the entropy constants Θ1, Θ2 so that the time-averaged gas temperatures sit at a
+//! target (chapter §3.7.5: "the values of Θ1 and Θ2 … were chosen such that the time-averaged
+//! temperatures of the gas in the HP and LP accumulators realistically remained close to
+//! environmental temperature (≅ 300 K)").
+//!
+//! # The iteration
+//! The mean pressure difference `Δp̄` of a run is set by the flow balance `mean q = mean q_m`
+//! (hydrodynamics and machine law), almost independently of the gas charge; the charge then
+//! decides where the two pressures sit. For a design point `(Δp, τ1, τ2)` the steady gas state
+//! solves `R τ1 m1 / p1 + R τ2 m2 / p2 = V0`, `p1 − p2 = Δp`
+//! ([`Accumulators::state_at`]) and the charge is `Θ_i = p_i v_i^γ`; the run starts from that
+//! state. Each iteration:
+//! 1. from the design point compute `Θ_i` and the initial HP gas volume, run the simulation;
+//! 2. measure the mean temperatures `T̄_i = mean(p_i v_i / R)` and the mean pressure difference;
+//! 3. stop when `|T̄_i − T| ≤ tol` for both gases and the mean `Δp` moved by less than
+//!    `dp_rel_tol` (so that the run started at its own mean state and carries no start-up
+//!    transient of the accumulators);
+//! 4. otherwise `τ_i ← τ_i · T / T̄_i` (corrects the bias of the fluctuations, `T̄ ≠ T(v̄)`) and
+//!    `Δp ← Δp̄` (measured), and repeat.
+//!
+//! Convergence is typically reached in 2–4 runs: the first run finds `Δp̄`, the second corrects
+//! the fluctuation bias, which changes little afterwards.
+
+use super::error::HydraulicError;
+use super::gas::{Accumulators, GasCharge, GasState};
+
+/// Settings of the temperature iteration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThermalOptions {
+    /// Tolerance on each mean gas temperature [K] (default 0.5 K).
+    pub tolerance: f64,
+    /// Relative tolerance on the change of the mean pressure difference between iterations
+    /// (default 0.01).
+    pub dp_rel_tol: f64,
+    /// Largest number of runs (default 8).
+    pub max_iterations: usize,
+    /// First guess of the mean pressure difference `p1 − p2` [Pa] (default 100 bar).
+    pub initial_dp: f64,
+}
+
+impl Default for ThermalOptions {
+    fn default() -> Self {
+        ThermalOptions {
+            tolerance: 0.5,
+            dp_rel_tol: 0.01,
+            max_iterations: 8,
+            initial_dp: 1.0e7,
+        }
+    }
+}
+
+/// The gas averages a run reports back to the iteration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GasAverages {
+    /// Time-averaged HP temperature [K].
+    pub t1_mean: f64,
+    /// Time-averaged LP temperature [K].
+    pub t2_mean: f64,
+    /// Time-averaged pressure difference `p1 − p2` [Pa].
+    pub dp_mean: f64,
+}
+
+/// One iteration of the temperature iteration, for the record.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThermalIterate {
+    /// The charge used.
+    pub charge: GasCharge,
+    /// The initial gas state of the run.
+    pub initial: GasState,
+    /// What the run measured.
+    pub averages: GasAverages,
+}
+
+/// Result of the temperature iteration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThermalSolution<T> {
+    /// The entropy constants found.
+    pub charge: GasCharge,
+    /// The initial gas state of the final run.
+    pub initial: GasState,
+    /// Every run, in order (the last is the accepted one).
+    pub history: Vec<ThermalIterate>,
+    /// The output of the accepted run.
+    pub output: T,
+}
+
+/// Iterate on the entropy constants (see the module documentation).
+///
+/// `run(charge, initial_state)` simulates the sea state with the given charge, starting from
+/// the given gas state, and returns its gas averages and any output the caller wants back
+/// (that of the accepted run is returned in [`ThermalSolution::output`]).
+pub fn solve_gas_charge<T, F>(
+    acc: &Accumulators,
+    target: f64,
+    opts: &ThermalOptions,
+    mut run: F,
+) -> Result<ThermalSolution<T>, HydraulicError>
+where
+    F: FnMut(&GasCharge, &GasState) -> Result<(GasAverages, T), HydraulicError>,
+{
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+        return Err(HydraulicError::out_of_range(
+            "thermal tolerance",
+            opts.tolerance,
+            "a finite number > 0 K",
+        ));
+    }
+    if opts.max_iterations == 0 {
+        return Err(HydraulicError::out_of_range(
+            "thermal max_iterations",
+            0,
+            "at least 1",
+        ));
+    }
+    if !(opts.initial_dp.is_finite() && opts.initial_dp > 0.0) {
+        return Err(HydraulicError::out_of_range(
+            "thermal initial_dp",
+            opts.initial_dp,
+            "a finite pressure > 0 Pa",
+        ));
+    }
+    let mut tau1 = target;
+    let mut tau2 = target;
+    let mut dp = opts.initial_dp;
+    let mut history = Vec::new();
+    let mut last = (f64::NAN, f64::NAN);
+    for _ in 0..opts.max_iterations {
+        let initial = acc.state_at(dp, tau1, tau2)?;
+        let charge = acc.charge_for(&initial);
+        let (avg, out) = run(&charge, &initial)?;
+        history.push(ThermalIterate {
+            charge,
+            initial,
+            averages: avg,
+        });
+        if !(avg.t1_mean.is_finite() && avg.t2_mean.is_finite() && avg.dp_mean.is_finite()) {
+            return Err(HydraulicError::Solver(format!(
+                "non-finite gas averages in the temperature iteration: T1 = {}, T2 = {}, dp = {}",
+                avg.t1_mean, avg.t2_mean, avg.dp_mean
+            )));
+        }
+        last = (avg.t1_mean, avg.t2_mean);
+        let temp_ok = (avg.t1_mean - target).abs() <= opts.tolerance
+            && (avg.t2_mean - target).abs() <= opts.tolerance;
+        let dp_ok = (avg.dp_mean - dp).abs() <= opts.dp_rel_tol * avg.dp_mean.abs().max(1.0);
+        if temp_ok && dp_ok {
+            return Ok(ThermalSolution {
+                charge,
+                initial,
+                history,
+                output: out,
+            });
+        }
+        tau1 *= target / avg.t1_mean;
+        tau2 *= target / avg.t2_mean;
+        // A run whose buoy never moved leaves Δp̄ → 0; keep the design point positive.
+        dp = avg.dp_mean.max(1.0e3);
+    }
+    Err(HydraulicError::ThermalNotConverged {
+        iterations: opts.max_iterations,
+        t1: last.0,
+        t2: last.1,
+        target,
+        tolerance: opts.tolerance,
+    })
+}
