@@ -2,6 +2,15 @@
 //!
 //! Conventions (MODEL.md §0): time factor `exp(+iωt)`, `z` up with `z = 0` the still free
 //! surface, SI units throughout (m, s, rad/s, kg/m³).
+//!
+//! Modules: [`dispersion`] (ω² = g k tanh kh, D(kh), c_p, c_g, regular-wave energy flux),
+//! [`spectrum`] (the [`Spectrum`] trait, Pierson–Moskowitz in the chapter's form,
+//! Bretschneider, JONSWAP, tabulated/CSV, moments, Hs, Te, Tp, power per metre),
+//! [`components`] (discrete components, the chapter's 225-component grid, seeded
+//! realisations), [`rng`] (xoshiro256** seeded by SplitMix64), [`quadrature`] (adaptive
+//! Gauss–Kronrod used for the moments) and [`error`].
+
+#![warn(missing_docs)]
 
 pub mod components;
 pub mod dispersion;
