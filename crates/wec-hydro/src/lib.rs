@@ -5,16 +5,19 @@
 //! `N` bodies, whatever their source — the analytic heaving hemisphere, a table read from a
 //! file ([`HydroData`]), or the project's own boundary-element solver.
 
+pub mod checks;
 pub mod data;
 pub mod dof;
 pub mod error;
 pub mod hemisphere;
+pub mod io;
 pub mod model;
 
 pub use data::HydroData;
 pub use dof::{BodyInfo, Dof, Mode};
 pub use error::HydroError;
 pub use hemisphere::{added_mass_star, damping_star, Hemisphere};
+pub use io::{read_hydro_json, sample_hydrodynamics, write_hydro_json};
 pub use model::Hydrodynamics;
 pub use wec_waves::Depth;
 
