@@ -1,0 +1,127 @@
+//! Errors and warnings of the time-domain crate.
+
+use thiserror::Error;
+
+/// An error setting up or running a time-domain simulation.
+#[derive(Debug, Error)]
+pub enum TimeError {
+    /// A parameter outside its allowed range; names the field, the value and the range.
+    #[error("{field} = {value} is out of range: {allowed}")]
+    OutOfRange {
+        /// Name of the field or flag.
+        field: String,
+        /// The value given, formatted.
+        value: String,
+        /// The allowed range, in words.
+        allowed: String,
+    },
+    /// Inconsistent input (mismatched sizes, a PTO for the wrong number of DOFs, …).
+    #[error("invalid input: {0}")]
+    Invalid(String),
+    /// The integration produced a non-finite value (diverged).
+    #[error("simulation diverged at t = {t} s: {what} is not finite")]
+    NonFinite {
+        /// Time [s] at which it was detected.
+        t: f64,
+        /// The quantity that is not finite.
+        what: String,
+    },
+    /// The PTO reported an invalid internal state (e.g. a negative gas volume).
+    #[error("PTO state invalid at t = {t} s: {message}")]
+    PtoState {
+        /// Time [s].
+        t: f64,
+        /// The PTO's message.
+        message: String,
+    },
+    /// The state-space fit of the radiation memory failed.
+    #[error("state-space radiation fit failed: {0}")]
+    Fit(String),
+    /// Writing an output failed.
+    #[error("{file}: {source}")]
+    Io {
+        /// File path as given (or "writer").
+        file: String,
+        /// Underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl TimeError {
+    /// Shorthand for [`TimeError::OutOfRange`].
+    pub fn out_of_range(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
+        TimeError::OutOfRange {
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+}
+
+/// Check that `value` is finite and strictly positive, else [`TimeError::OutOfRange`] naming `field`.
+pub fn positive(field: &str, value: f64) -> Result<f64, TimeError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(TimeError::out_of_range(field, value, "a finite number > 0"))
+    }
+}
+
+/// Check that `value` is finite, else [`TimeError::OutOfRange`] naming `field`.
+pub fn finite(field: &str, value: f64) -> Result<f64, TimeError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(TimeError::out_of_range(field, value, "a finite number"))
+    }
+}
+
+/// What a [`Warning`] is about, for programmatic checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum WarningKind {
+    /// B(ω) has not decayed at the last known frequency: the memory function depends on the
+    /// assumed tail.
+    DampingNotDecayed,
+    /// A(∞) was not given and was estimated from (3.48).
+    AddedMassInfinityEstimated,
+    /// The convolution window is shorter than the suggested one.
+    WindowShort,
+    /// The memory function has not decayed within the computed horizon.
+    MemoryNotDecayed,
+    /// The time step resolves the shortest wave period (or a system frequency) poorly.
+    CoarseStep,
+    /// The duration is not a whole number of time steps (it was rounded).
+    DurationRounded,
+    /// The state-space fit did not reach the requested accuracy.
+    FitInaccurate,
+    /// The averaging window could not be made a whole number of repeat periods.
+    AveragingWindow,
+    /// Too many stick–slip events in one step (the step was finished without further events).
+    EventLimit,
+}
+
+/// A warning: the run proceeds, but the user should know (with numbers).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Warning {
+    /// Category.
+    pub kind: WarningKind,
+    /// Human-readable message with the numbers that triggered it.
+    pub message: String,
+}
+
+impl Warning {
+    /// A warning of `kind` with `message`.
+    pub fn new(kind: WarningKind, message: impl Into<String>) -> Self {
+        Warning {
+            kind,
+            message: message.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
