@@ -1,1 +1,65 @@
-fn main() {}
+//! `wec`: wave energy converter modelling from the command line.
+//!
+//! Every subcommand accepts `--json` and then prints exactly one JSON object on stdout.
+//! Errors go to stderr with exit code 2.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cmd;
+mod figures;
+mod plot;
+mod report;
+mod util;
+
+use report::Report;
+
+/// Wave energy converter modelling: hydrodynamics, frequency and time domain, figures.
+#[derive(Parser, Debug)]
+#[command(name = "wec", version, about, long_about = None)]
+struct Cli {
+    /// Print exactly one JSON object on stdout instead of text.
+    #[arg(long, global = true)]
+    json: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Hydrodynamic coefficients (analytic heaving hemisphere, …).
+    #[command(subcommand)]
+    Hydro(cmd::hydro::HydroCommand),
+    /// Frequency-domain response and power of a heaving body (regular or irregular waves).
+    Freq(cmd::freq::FreqArgs),
+    /// Regenerate the chapter's figures (PNG, SVG and the CSV behind each).
+    Figures(cmd::figures::FiguresArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // Help and version are not errors; everything else is a usage error (exit 2).
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result: anyhow::Result<Report> = match &cli.command {
+        Command::Hydro(c) => cmd::hydro::run(c),
+        Command::Freq(a) => cmd::freq::run(a),
+        Command::Figures(a) => cmd::figures::run(a),
+    };
+    match result {
+        Ok(report) => {
+            report.print(cli.json);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,84 @@
+//! `wec figures --out DIR`: regenerate the chapter's figures.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Result};
+use clap::Args;
+use serde_json::json;
+
+use crate::figures::{registry, FigureOptions};
+use crate::report::Report;
+use crate::util::Staging;
+
+/// Arguments of `wec figures`.
+#[derive(Args, Debug)]
+pub struct FiguresArgs {
+    /// Output directory (created if missing).
+    #[arg(long, default_value = "figures")]
+    pub out: PathBuf,
+    /// Only these figures (comma-separated ids, e.g. `fig3_08,fig3_20`); default all.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
+    /// List the figure ids and exit.
+    #[arg(long)]
+    pub list: bool,
+    /// Coarser grids and shorter runs (for smoke tests); the figures keep their shape.
+    #[arg(long)]
+    pub quick: bool,
+}
+
+/// Run `wec figures`.
+pub fn run(args: &FiguresArgs) -> Result<Report> {
+    let all = registry();
+    if args.list {
+        let ids: Vec<_> = all
+            .iter()
+            .map(|f| json!({"id": f.id, "caption": f.caption}))
+            .collect();
+        let text = all
+            .iter()
+            .map(|f| format!("{:10} {}\n", f.id, f.caption))
+            .collect::<String>();
+        return Ok(Report::new(json!({ "figures": ids }), text));
+    }
+    for id in &args.only {
+        if !all.iter().any(|f| f.id == id) {
+            let known: Vec<_> = all.iter().map(|f| f.id).collect();
+            bail!(
+                "--only: unknown figure '{id}'; known figures: {}",
+                known.join(", ")
+            );
+        }
+    }
+    let chosen: Vec<_> = all
+        .iter()
+        .filter(|f| args.only.is_empty() || args.only.iter().any(|o| o == f.id))
+        .collect();
+    let opts = FigureOptions { quick: args.quick };
+    let staging = Staging::new(&args.out)?;
+    let mut written = Vec::new();
+    let mut text = String::new();
+    for f in chosen {
+        let start = std::time::Instant::now();
+        eprintln!("wec figures: {} — {}", f.id, f.caption);
+        for out in (f.build)(&opts)? {
+            written.extend(out.write_into(staging.path())?);
+        }
+        text.push_str(&format!(
+            "{:10} {:6.1} s  {}\n",
+            f.id,
+            start.elapsed().as_secs_f64(),
+            f.caption
+        ));
+    }
+    staging.commit()?;
+    text.push_str(&format!(
+        "{} files written to {}\n",
+        written.len(),
+        args.out.display()
+    ));
+    Ok(Report::new(
+        json!({ "out": args.out.display().to_string(), "files": written, "quick": args.quick }),
+        text,
+    ))
+}

@@ -1,0 +1,6 @@
+//! Subcommands: each module has its clap arguments and a `run` returning a [`crate::Report`].
+
+pub mod common;
+pub mod figures;
+pub mod freq;
+pub mod hydro;

@@ -1,0 +1,280 @@
+//! End-to-end tests of the `wec` binary: the JSON contracts and the bad-input behaviour.
+
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn wec(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wec"))
+        .args(args)
+        .output()
+        .expect("run wec")
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let out = wec(args);
+    assert!(
+        out.status.success(),
+        "wec {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(s.trim().lines().count(), 1, "exactly one JSON line: {s}");
+    serde_json::from_str(s.trim()).expect("valid JSON")
+}
+
+fn assert_usage_error(args: &[&str], needle: &str) {
+    let out = wec(args);
+    assert_eq!(out.status.code(), Some(2), "wec {args:?} should exit 2");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(needle),
+        "stderr of {args:?} should mention '{needle}': {err}"
+    );
+    assert!(!err.contains("panicked"), "panic in {args:?}: {err}");
+}
+
+#[test]
+fn hydro_hemisphere_contract_and_table_values() {
+    let v = json_of(&[
+        "hydro",
+        "hemisphere",
+        "--radius",
+        "5",
+        "--ka",
+        "0.5,1,2",
+        "--json",
+    ]);
+    for key in [
+        "ka",
+        "omega",
+        "added_mass_star",
+        "damping_star",
+        "added_mass",
+        "radiation_damping",
+        "excitation_per_amplitude",
+    ] {
+        assert_eq!(v[key].as_array().map(|a| a.len()), Some(3), "key {key}");
+    }
+    let a = v["added_mass_star"][1].as_f64().unwrap();
+    let b = v["damping_star"][1].as_f64().unwrap();
+    assert!(
+        (a - 0.4284).abs() < 5e-5 && (b - 0.2484).abs() < 5e-5,
+        "{a} {b}"
+    );
+    // SI: A = A* (2/3) π ρ a³.
+    let m = 2.0 / 3.0 * std::f64::consts::PI * 1025.0 * 125.0;
+    assert!((v["added_mass"][1].as_f64().unwrap() / (a * m) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn freq_contract_keys() {
+    let v = json_of(&[
+        "freq",
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--damping-star",
+        "1",
+        "--json",
+    ]);
+    for key in [
+        "radius",
+        "period",
+        "omega",
+        "damping",
+        "stiffness",
+        "extra_mass",
+        "displacement_amplitude",
+        "power",
+        "power_max",
+        "capture_width",
+        "wave_power_per_metre",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert!(v["power"].as_f64().unwrap() <= v["power_max"].as_f64().unwrap());
+    let v = json_of(&[
+        "freq",
+        "--radius",
+        "5",
+        "--spectrum",
+        "pm",
+        "--hs",
+        "2",
+        "--te",
+        "9",
+        "--optimize",
+        "damping",
+        "--json",
+    ]);
+    assert!(v["damping"].as_f64().unwrap() > 0.0 && v["power"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn optimisations_reach_p_max() {
+    for opt in ["damping,stiffness", "radius,damping", "extra-mass,damping"] {
+        let radius = if opt == "extra-mass,damping" {
+            "7"
+        } else {
+            "5"
+        };
+        let period = if opt == "extra-mass,damping" {
+            "8"
+        } else {
+            "9"
+        };
+        let v = json_of(&[
+            "freq",
+            "--radius",
+            radius,
+            "--period",
+            period,
+            "--amplitude",
+            "1",
+            "--optimize",
+            opt,
+            "--json",
+        ]);
+        let p = v["power"].as_f64().unwrap();
+        let pmax = v["power_max"].as_f64().unwrap();
+        assert!(
+            (p / pmax - 1.0).abs() < 1e-6,
+            "{opt}: P/Pmax = {}",
+            p / pmax
+        );
+    }
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message_naming_the_flag() {
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "-1", "--ka", "1"],
+        "--radius",
+    );
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "0", "--ka", "1"],
+        "--radius",
+    );
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "5", "--ka", ""],
+        "--ka",
+    );
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "5", "--ka", "1,x"],
+        "--ka",
+    );
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "NaN", "--ka", "1"],
+        "--radius",
+    );
+    assert_usage_error(
+        &[
+            "hydro",
+            "hemisphere",
+            "--radius",
+            "5",
+            "--ka",
+            "1",
+            "--density",
+            "-3",
+        ],
+        "--density",
+    );
+    let base = [
+        "freq",
+        "--radius",
+        "5",
+        "--amplitude",
+        "1",
+        "--damping",
+        "1e5",
+    ];
+    assert_usage_error(&[&base[..], &["--period", "0"]].concat(), "--period");
+    assert_usage_error(&[&base[..], &["--period", "-9"]].concat(), "--period");
+    assert_usage_error(
+        &[
+            "freq",
+            "--radius",
+            "5",
+            "--period",
+            "9",
+            "--amplitude",
+            "nan",
+            "--damping",
+            "1",
+        ],
+        "--amplitude",
+    );
+    assert_usage_error(
+        &[
+            "freq",
+            "--radius",
+            "5",
+            "--period",
+            "9",
+            "--amplitude",
+            "1",
+            "--optimize",
+            "colour",
+        ],
+        "--optimize",
+    );
+    assert_usage_error(&["freq", "--radius", "5", "--bogus-flag"], "--bogus-flag");
+    assert_usage_error(
+        &[
+            "freq",
+            "--radius",
+            "5",
+            "--spectrum",
+            "pm",
+            "--hs",
+            "-2",
+            "--te",
+            "9",
+            "--damping",
+            "1",
+        ],
+        "hs",
+    );
+}
+
+#[test]
+fn figures_are_written_all_or_nothing() {
+    let dir = std::env::temp_dir().join(format!("wec-cli-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    // An unknown figure fails before anything is written.
+    assert_usage_error(&["figures", "--out", d, "--only", "fig9_99"], "fig9_99");
+    assert!(std::fs::read_dir(&dir).map(|r| r.count()).unwrap_or(0) == 0);
+    let v = json_of(&[
+        "figures", "--quick", "--out", d, "--only", "fig3_08", "--json",
+    ]);
+    let files: Vec<String> = v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect();
+    for f in [
+        "fig3_08.png",
+        "fig3_08.svg",
+        "fig3_08.csv",
+        "fig3_09.png",
+        "fig3_09.csv",
+    ] {
+        assert!(files.iter().any(|x| x == f), "missing {f}");
+        let meta = std::fs::metadata(dir.join(f)).unwrap();
+        assert!(meta.len() > 100, "{f} is too small");
+    }
+    let csv = std::fs::read_to_string(dir.join("fig3_08.csv")).unwrap();
+    assert!(
+        csv.starts_with("C* = 0.5: T*,C* = 0.5: P / Pmax"),
+        "{}",
+        &csv[..80]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
