@@ -12,6 +12,7 @@ pub mod error;
 pub mod hemisphere;
 pub mod io;
 pub mod model;
+pub mod wamit;
 
 pub use data::HydroData;
 pub use dof::{BodyInfo, Dof, Mode};
