@@ -71,11 +71,8 @@ pub const TABLE_DAMPING_STAR: [f64; 26] = [
 /// `A*(∞) = 1/2` (Table 3.1).
 pub const ADDED_MASS_STAR_INFINITE: f64 = 0.5;
 
-/// Below this `ka` the (corrected) small-`ka` asymptote of `A*` is used: the table node 0.1,
-/// the edge of the formula's stated range.
-pub const KA_SMALL_SWITCH_ADDED_MASS: f64 = 0.1;
-/// Below this `ka` (the first non-zero table node) the small-`ka` asymptote of `B*` is used.
-pub const KA_SMALL_SWITCH_DAMPING: f64 = 0.05;
+/// Below this `ka` (the first non-zero table node) the small-`ka` asymptotes are used.
+pub const KA_SMALL_SWITCH: f64 = 0.05;
 /// Above this `ka` (the last table node) the large-`ka` asymptotes of `A*` and `B*` are used.
 pub const KA_LARGE_SWITCH: f64 = 10.0;
 
@@ -172,19 +169,19 @@ impl Spline {
 
 /// The assembled interpolant: end corrections and the interior splines.
 struct Tables {
-    /// `A*` below 0.1: asymptote + `c2 ka² + c3 ka³` through the nodes 0.05 and 0.1.
-    a_small: [f64; 2],
-    /// Correction amplitudes `δ` of the other end pieces (through the switch node).
+    /// Correction amplitudes `δ` of the end pieces (through the switch node).
+    da_small: f64,
     da_large: f64,
     db_small: f64,
     db_large: f64,
-    /// A*(u), u = ln ka, on [ln 0.1, ln 10].
+    /// A*(u), u = ln ka, on [ln 0.05, ln 10].
     a: Spline,
     /// ln B*(u) on [ln 0.05, ln 10].
     b: Spline,
 }
 
-/// Exponents of the single-term end corrections: one order beyond the last printed term.
+/// Exponents of the end corrections: one order beyond the last printed term.
+const A_SMALL_POW: i32 = 2;
 const A_LARGE_POW: i32 = 4;
 const B_SMALL_POW: i32 = 4;
 const B_LARGE_POW: i32 = 7;
@@ -193,42 +190,31 @@ fn tables() -> &'static Tables {
     static T: OnceLock<Tables> = OnceLock::new();
     T.get_or_init(|| {
         let n = TABLE_KA.len();
-        let (ka0, kb0, k1) = (
-            KA_SMALL_SWITCH_ADDED_MASS,
-            KA_SMALL_SWITCH_DAMPING,
-            KA_LARGE_SWITCH,
-        );
-        // c2 k² + c3 k³ = residual at k = 0.05 and 0.1 (Cramer's rule).
-        let (p, q) = (TABLE_KA[1], TABLE_KA[2]);
-        let rp = TABLE_ADDED_MASS_STAR[1] - added_mass_star_small_asymptote(p);
-        let rq = TABLE_ADDED_MASS_STAR[2] - added_mass_star_small_asymptote(q);
-        let det = p * p * q * q * (q - p);
-        let c2 = (rp * q.powi(3) - rq * p.powi(3)) / det;
-        let c3 = (p * p * rq - q * q * rp) / det;
+        let (k0, k1) = (KA_SMALL_SWITCH, KA_LARGE_SWITCH);
         let (b0, b1) = (TABLE_DAMPING_STAR[1], TABLE_DAMPING_STAR[n - 1]);
         let mut t = Tables {
-            a_small: [c2, c3],
+            da_small: TABLE_ADDED_MASS_STAR[1] - added_mass_star_small_asymptote(k0),
             da_large: TABLE_ADDED_MASS_STAR[n - 1] - added_mass_star_large_asymptote(k1),
-            db_small: b0 - damping_star_small_asymptote(kb0),
+            db_small: b0 - damping_star_small_asymptote(k0),
             db_large: b1 - damping_star_large_asymptote(k1),
             a: Spline::clamped(vec![0.0, 1.0], vec![0.0, 0.0], 0.0, 0.0),
             b: Spline::clamped(vec![0.0, 1.0], vec![0.0, 0.0], 0.0, 0.0),
         };
         // End slopes in u = ln ka: d/du = ka d/dka, taken from the corrected asymptotes.
-        let (_, da0) = a_small(&t, ka0);
+        let (_, da0) = a_small(&t, k0);
         let (_, da1) = a_large(&t, k1);
-        let (_, db0) = b_small(&t, kb0);
+        let (_, db0) = b_small(&t, k0);
         let (_, db1) = b_large(&t, k1);
         t.a = Spline::clamped(
-            TABLE_KA[2..].iter().map(|k| k.ln()).collect(),
-            TABLE_ADDED_MASS_STAR[2..].to_vec(),
-            ka0 * da0,
+            TABLE_KA[1..].iter().map(|k| k.ln()).collect(),
+            TABLE_ADDED_MASS_STAR[1..].to_vec(),
+            k0 * da0,
             k1 * da1,
         );
         t.b = Spline::clamped(
             TABLE_KA[1..].iter().map(|k| k.ln()).collect(),
             TABLE_DAMPING_STAR[1..].iter().map(|b| b.ln()).collect(),
-            kb0 * db0 / b0,
+            k0 * db0 / b0,
             k1 * db1 / b1,
         );
         t
@@ -237,9 +223,9 @@ fn tables() -> &'static Tables {
 
 /// Corrected small-ka A*: value and d/dka.
 fn a_small(t: &Tables, ka: f64) -> (f64, f64) {
-    let [c2, c3] = t.a_small;
-    let c = ka * ka * (c2 + c3 * ka);
-    let dc = ka * (2.0 * c2 + 3.0 * c3 * ka);
+    let r = ka / KA_SMALL_SWITCH;
+    let c = t.da_small * r.powi(A_SMALL_POW);
+    let dc = t.da_small * A_SMALL_POW as f64 * r.powi(A_SMALL_POW - 1) / KA_SMALL_SWITCH;
     let dl = if ka > 0.0 {
         -0.75 * (ka.ln() + 1.0)
     } else {
@@ -263,9 +249,9 @@ fn a_large(t: &Tables, ka: f64) -> (f64, f64) {
 
 /// Corrected small-ka B*: value and d/dka.
 fn b_small(t: &Tables, ka: f64) -> (f64, f64) {
-    let r = ka / KA_SMALL_SWITCH_DAMPING;
+    let r = ka / KA_SMALL_SWITCH;
     let c = t.db_small * r.powi(B_SMALL_POW);
-    let dc = t.db_small * B_SMALL_POW as f64 * r.powi(B_SMALL_POW - 1) / KA_SMALL_SWITCH_DAMPING;
+    let dc = t.db_small * B_SMALL_POW as f64 * r.powi(B_SMALL_POW - 1) / KA_SMALL_SWITCH;
     let d = 0.75 * PI - 2.0 * 5.979 * ka + 3.0 * 5.903 * ka * ka;
     (damping_star_small_asymptote(ka) + c, d + dc)
 }
@@ -286,21 +272,25 @@ fn b_large(t: &Tables, ka: f64) -> (f64, f64) {
 /// `ka` gives NaN).
 ///
 /// # Interpolant
-/// * `0.1 ≤ ka ≤ 10`: a C² cubic spline through the 24 table nodes in the variable
+/// * `0.05 ≤ ka ≤ 10`: a C² cubic spline through the 25 table nodes in the variable
 ///   `u = ln ka`. The table is close to uniformly spaced in `ln ka` (Δu = 0.1…0.7), and the
 ///   function flattens to constants at both ends in `u`. The spline is clamped: its end slopes
 ///   are those of the end pieces below.
-/// * `ka < 0.1`: the small-`ka` asymptote plus `c₂ ka² + c₃ ka³` (`c₂ = −0.040`,
-///   `c₃ = 0.33`), the two higher-order terms that make it pass through the table values at
-///   0.05 and 0.1 (the printed formula is 5.7e-5 and 6.4e-5 above them; the correction is
-///   < 7e-5 on the whole piece). This keeps the `ka ln ka` behaviour — whose `ka`-slope is
-///   unbounded at 0, which no polynomial spline in `ka` can follow — and `A*(0) = 0.8310`.
-///   (A spline in `u` over the wide interval [0.05, 0.1] would sag 5.7e-4 below the formula.)
+/// * `ka < 0.05`: the small-`ka` asymptote plus `δ·(ka/0.05)²`, with `δ = −5.7e-5` chosen so
+///   that the piece passes through the table value at 0.05 (the printed formula is 5.7e-5
+///   above it); the correction is one order beyond the `ka` term and keeps `A*(0) = 0.8310`
+///   and the `ka ln ka` behaviour, whose `ka`-slope is unbounded at 0 (no polynomial spline
+///   in `ka` could follow it).
 /// * `ka > 10`: the large-`ka` asymptote plus `δ·(10/ka)⁴` (`δ = −7e-7`), through the table
 ///   value at 10, tending to 0.5.
 ///
+/// Why not use the small-`ka` formula up to its stated limit 0.1? Between the nodes 0.05 and
+/// 0.1 the spline lies up to 5.7e-4 below the formula, and the Kramers–Kronig relation
+/// (3.26) computed from `B*` sides with the spline (the KK residual of `A` over
+/// `ka ∈ [0.05, 10]` is 3.9e-4 of `A(0)` this way, 1.2e-3 with the formula on [0, 0.1]).
+///
 /// The result reproduces Table 3.1 exactly at every node (to round-off), and is continuous
-/// with a continuous first derivative for `ka > 0` — at the switch points 0.1 and 10 by
+/// with a continuous first derivative for `ka > 0` — at the switch points 0.05 and 10 by
 /// construction (equal values, clamped slopes). Its `ka`-derivative grows like
 /// `−0.75 ln ka` as `ka → 0`, as the physics does; `dA/dω` stays continuous and → 0.
 /// The large-`ka` asymptotes are used only beyond the table, because at `5 < ka < 8` the
@@ -313,7 +303,7 @@ pub fn added_mass_star(ka: f64) -> f64 {
         return ADDED_MASS_STAR_INFINITE;
     }
     let t = tables();
-    if ka < KA_SMALL_SWITCH_ADDED_MASS {
+    if ka < KA_SMALL_SWITCH {
         a_small(t, ka).0
     } else if ka > KA_LARGE_SWITCH {
         a_large(t, ka).0
@@ -347,7 +337,7 @@ pub fn damping_star(ka: f64) -> f64 {
         return 0.0;
     }
     let t = tables();
-    if ka < KA_SMALL_SWITCH_DAMPING {
+    if ka < KA_SMALL_SWITCH {
         b_small(t, ka).0
     } else if ka > KA_LARGE_SWITCH {
         b_large(t, ka).0
@@ -358,12 +348,12 @@ pub fn damping_star(ka: f64) -> f64 {
 
 /// `B*(ka)/ka`, finite at `ka = 0` where it tends to `0.75π` (used for the excitation).
 fn damping_star_over_ka(ka: f64) -> f64 {
-    if ka < KA_SMALL_SWITCH_DAMPING {
+    if ka < KA_SMALL_SWITCH {
         let t = tables();
-        let r = ka / KA_SMALL_SWITCH_DAMPING;
+        let r = ka / KA_SMALL_SWITCH;
         0.75 * PI - 5.979 * ka
             + 5.903 * ka * ka
-            + t.db_small * r.powi(B_SMALL_POW - 1) / KA_SMALL_SWITCH_DAMPING
+            + t.db_small * r.powi(B_SMALL_POW - 1) / KA_SMALL_SWITCH
     } else {
         damping_star(ka) / ka
     }
