@@ -1,1 +1,23 @@
-//! wec-bem (under construction)
+//! Boundary-element solver for the radiation and diffraction of floating bodies
+//! (MODEL.md §2, §3, §6; the chapter's coefficients A(ω), B(ω), Γ(ω, β) of (3.17)–(3.24)).
+//!
+//! * [`mesh`]: panel meshes, generators (hemisphere, cylinder, annulus, the Exercise 3.3 float,
+//!   boxes and plates), file formats (STL, WAMIT `.gdf`, NEMOH), checks and clipping;
+//! * [`hydrostatics`]: volume, centre of buoyancy, waterplane, 6×6 stiffness, mass;
+//! * [`rankine`]: exact integrals of `1/r` and its gradient over flat panels;
+//! * [`symmetry`]: mirror planes and rotational symmetry (block-circulant matrices);
+//! * [`solver`]: the constant-panel source-distribution solver producing a
+//!   [`wec_hydro::HydroData`].
+
+// `!(x > 0.0)` is used on purpose: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod error;
+pub mod hydrostatics;
+pub mod mesh;
+pub mod rankine;
+pub mod symmetry;
+
+pub use error::BemError;
+pub use mesh::{Face, Mesh, Panel, Point};
+pub use symmetry::{Symmetry, SymmetricMesh};
