@@ -64,3 +64,194 @@ fn explore_latching_regular() {
         );
     }
 }
+
+fn line(tag: &str, s: &RefSummary, scale: f64) {
+    println!(
+        "{tag}: P={:.3} Pm={:.3} sd={:.2}% p1={:.1} p2={:.1} T=({:.1},{:.1}) held={:.3} xmax={:.2} bal={:.1e}",
+        s.mean_power / scale,
+        s.machine_power / scale,
+        100.0 * s.machine_power_std / s.machine_power,
+        s.p1_mean / 1e5,
+        s.p2_mean / 1e5,
+        s.t1_mean,
+        s.t2_mean,
+        s.held_fraction,
+        s.max_displacement,
+        s.energy_balance_error
+    );
+}
+
+#[test]
+#[ignore]
+fn explore_convergence() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let cfg = HydraulicConfig::chapter_3_7_5();
+    let waves = pm_sea(1.5, 11.0, 1);
+    for &(dt, ns, mem) in &[
+        (0.1, 2, 40.0),
+        (0.1, 8, 40.0),
+        (0.05, 2, 40.0),
+        (0.025, 2, 40.0),
+        (0.1, 2, 20.0),
+        (0.1, 2, 60.0),
+        (0.2, 2, 40.0),
+    ] {
+        let set = RefSettings {
+            dt,
+            substeps: ns,
+            memory: mem,
+            ..Default::default()
+        };
+        let sol = run_hydraulic(&h, &waves, cfg, &set, &ThermalOptions::default()).unwrap();
+        line(
+            &format!("dt={dt} ns={ns} mem={mem}"),
+            &sol.output,
+            1.5 * 1.5 * 1e3,
+        );
+    }
+    let w = WaveComponents::regular(0.667, 2.0 * std::f64::consts::PI / 9.0, 0.0);
+    for &(r, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+        let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45).unwrap();
+        for &(dt, ns) in &[(0.1, 2), (0.05, 2), (0.025, 4), (0.2, 2)] {
+            let set = RefSettings {
+                dt,
+                substeps: ns,
+                duration: 2100.0,
+                warmup: 300.0,
+                ..Default::default()
+            };
+            let sol = run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default()).unwrap();
+            line(&format!("R={r} dt={dt} ns={ns}"), &sol.output, 1e3);
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_sensitivity() {
+    let w = WaveComponents::regular(0.667, 2.0 * std::f64::consts::PI / 9.0, 0.0);
+    for &rho in &[1000.0, 1020.0, 1025.0] {
+        let h = Hemisphere::new(5.0, rho, 9.81).unwrap();
+        for &(r, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+            let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45).unwrap();
+            let set = RefSettings {
+                duration: 2100.0,
+                warmup: 300.0,
+                ..Default::default()
+            };
+            let sol = run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default()).unwrap();
+            line(&format!("rho={rho} R={r}"), &sol.output, 1e3);
+        }
+    }
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    for &v0 in &[1.5, 2.5, 3.45, 5.17, 10.0, 30.0, 100.0] {
+        for &(r, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+            let cfg = HydraulicConfig::chapter_3_7_6(g, r, v0).unwrap();
+            let set = RefSettings {
+                duration: 2100.0,
+                warmup: 300.0,
+                ..Default::default()
+            };
+            match run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default()) {
+                Ok(sol) => line(&format!("V0={v0} R={r}"), &sol.output, 1e3),
+                Err(e) => println!("V0={v0} R={r}: {e}"),
+            }
+        }
+    }
+    for &(warm, dur) in &[(0.0, 1800.0), (300.0, 900.0), (300.0, 7200.0)] {
+        for &(r, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+            let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45).unwrap();
+            let set = RefSettings {
+                duration: warm + dur,
+                warmup: warm,
+                ..Default::default()
+            };
+            let sol = run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default()).unwrap();
+            line(&format!("warm={warm} window={dur} R={r}"), &sol.output, 1e3);
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_cutoff_and_optimum() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let w = WaveComponents::regular(0.667, 2.0 * std::f64::consts::PI / 9.0, 0.0);
+    for &wmax in &[3.0, 5.0] {
+        for &(r, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+            let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45).unwrap();
+            let set = RefSettings {
+                duration: 2100.0,
+                warmup: 300.0,
+                omega_max: Some(wmax),
+                ..Default::default()
+            };
+            let sol = run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default()).unwrap();
+            line(&format!("wmax={wmax} R={r}"), &sol.output, 1e3);
+        }
+    }
+    for &r in &[1.0, 16.0] {
+        let set = RefSettings {
+            duration: 2100.0,
+            warmup: 300.0,
+            ..Default::default()
+        };
+        let m = wec_time::hydraulic::optimize_control_g(
+            |g| {
+                let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45)?;
+                let sol = run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default())?;
+                println!("   R={r} G={g:.4e} P={:.2}", sol.output.mean_power / 1e3);
+                Ok(sol.output.mean_power)
+            },
+            0.2e-6,
+            30e-6,
+            1e-3,
+        )
+        .unwrap();
+        println!(
+            "R={r}: Gopt={:.4e} P={:.2} kW evals={}",
+            m.x,
+            m.value / 1e3,
+            m.evaluations
+        );
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_irregular_latching() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    for &(r, g) in &[(1.0, 0.7e-6), (16.0, 4.2e-6)] {
+        for seed in 1..=5 {
+            let waves = pm_sea(2.0, 9.0, seed);
+            let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45).unwrap();
+            let set = RefSettings {
+                duration: 1800.0,
+                ..Default::default()
+            };
+            let sol = run_hydraulic(&h, &waves, cfg, &set, &ThermalOptions::default()).unwrap();
+            line(&format!("irr R={r} seed={seed}"), &sol.output, 4e3);
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_seeds_3_7_5() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let cfg = HydraulicConfig::chapter_3_7_5();
+    for &hs in &[1.5, 4.0] {
+        for seed in 1..=8 {
+            let waves = pm_sea(hs, 11.0, seed);
+            let sol = run_hydraulic(
+                &h,
+                &waves,
+                cfg,
+                &RefSettings::default(),
+                &ThermalOptions::default(),
+            )
+            .unwrap();
+            line(&format!("Hs={hs} seed={seed}"), &sol.output, hs * hs * 1e3);
+        }
+    }
+}

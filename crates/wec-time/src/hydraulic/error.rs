@@ -6,7 +6,7 @@ use thiserror::Error;
 ///
 /// Every variant names the offending field (or accumulator), the value and the allowed
 /// range, so that the CLI can print it as is.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 pub enum HydraulicError {
     /// A parameter outside its allowed range.
     #[error("{field} = {value} is out of range: {allowed}")]
@@ -83,9 +83,12 @@ pub enum HydraulicError {
         /// Tolerance [K].
         tolerance: f64,
     },
-    /// An error of the time-domain solver the PTO runs in.
+    /// An inconsistency reported by the hydraulic bookkeeping (samples out of order, …).
     #[error("{0}")]
     Solver(String),
+    /// An error of the time-domain solver the PTO runs in.
+    #[error(transparent)]
+    Time(#[from] crate::error::TimeError),
 }
 
 impl HydraulicError {

@@ -4,6 +4,8 @@
 //! - [`gas`]: the HP/LP isentropic gas accumulators (3.90–3.91), temperatures, stored energy;
 //! - [`circuit`]: ram, rectifying valves, machine flow laws (3.89, 3.97), losses and fluid
 //!   inertia (3.88), the Coulomb force `Φ = Sc (p1 − p2)` and the latching factor `R`;
+//! - [`pto`]: [`HydraulicPto`], the circuit as a [`crate::pto::Pto`] of the Cummins solver;
+//! - [`results`]: run summaries (3.93–3.94); [`study`]: optimisation of G and parallel grids;
 //! - [`thermal`]: the iteration on the entropy constants Θ_i that puts the time-averaged gas
 //!   temperatures at a target (300 K by default).
 //!
@@ -12,6 +14,7 @@
 pub mod circuit;
 pub mod error;
 pub mod gas;
+pub mod pto;
 pub mod results;
 pub mod study;
 pub mod thermal;
@@ -22,6 +25,7 @@ pub use gas::{
     Accumulators, GasCharge, GasProperties, GasState, DEFAULT_GAS_TEMPERATURE, GAMMA_NITROGEN,
     R_NITROGEN,
 };
+pub use pto::{HydraulicPto, MotionStats, HYDRAULIC_STATES, STATE_VOL1};
 pub use results::{check_gas, HydraulicSample, RunRecorder, RunSummary};
 pub use study::{brent_maximize, optimize_control_g, par_grid, par_map, Maximum, Progress};
 pub use thermal::{solve_gas_charge, GasAverages, ThermalOptions, ThermalSolution};

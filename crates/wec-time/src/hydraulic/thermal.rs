@@ -19,7 +19,12 @@
 //!    `Δp ← Δp̄` (measured), and repeat.
 //!
 //! Convergence is typically reached in 2–4 runs: the first run finds `Δp̄`, the second corrects
-//! the fluctuation bias, which changes little afterwards.
+//! the fluctuation bias, which changes little afterwards. In strongly non-linear regimes
+//! (latching with large `R` in a short window) the mean state of a run depends sensitively on
+//! its initial state and the map `Θ → T̄` is noisy; the iteration then stops after
+//! `max_iterations` and accepts the run whose worst temperature error is smallest if that
+//! error is within `accept_tolerance` ([`ThermalSolution::converged`] is then `false`), and
+//! fails otherwise.
 
 use super::error::HydraulicError;
 use super::gas::{Accumulators, GasCharge, GasState};
@@ -36,6 +41,9 @@ pub struct ThermalOptions {
     pub max_iterations: usize,
     /// First guess of the mean pressure difference `p1 − p2` [Pa] (default 100 bar).
     pub initial_dp: f64,
+    /// Largest temperature error [K] accepted when the iteration has not converged within
+    /// `max_iterations` (default 3 K).
+    pub accept_tolerance: f64,
 }
 
 impl Default for ThermalOptions {
@@ -45,6 +53,7 @@ impl Default for ThermalOptions {
             dp_rel_tol: 0.01,
             max_iterations: 8,
             initial_dp: 1.0e7,
+            accept_tolerance: 3.0,
         }
     }
 }
@@ -82,6 +91,8 @@ pub struct ThermalSolution<T> {
     pub history: Vec<ThermalIterate>,
     /// The output of the accepted run.
     pub output: T,
+    /// Whether the tolerances were met (`false`: the best run within `accept_tolerance`).
+    pub converged: bool,
 }
 
 /// Iterate on the entropy constants (see the module documentation).
@@ -124,6 +135,7 @@ where
     let mut dp = opts.initial_dp;
     let mut history = Vec::new();
     let mut last = (f64::NAN, f64::NAN);
+    let mut best: Option<(f64, GasCharge, GasState, T)> = None;
     for _ in 0..opts.max_iterations {
         let initial = acc.state_at(dp, tau1, tau2)?;
         let charge = acc.charge_for(&initial);
@@ -149,12 +161,30 @@ where
                 initial,
                 history,
                 output: out,
+                converged: true,
             });
+        }
+        let err = (avg.t1_mean - target)
+            .abs()
+            .max((avg.t2_mean - target).abs());
+        if best.as_ref().is_none_or(|b| err < b.0) {
+            best = Some((err, charge, initial, out));
         }
         tau1 *= target / avg.t1_mean;
         tau2 *= target / avg.t2_mean;
         // A run whose buoy never moved leaves Δp̄ → 0; keep the design point positive.
         dp = avg.dp_mean.max(1.0e3);
+    }
+    if let Some((err, charge, initial, output)) = best {
+        if err <= opts.accept_tolerance {
+            return Ok(ThermalSolution {
+                charge,
+                initial,
+                history,
+                output,
+                converged: false,
+            });
+        }
     }
     Err(HydraulicError::ThermalNotConverged {
         iterations: opts.max_iterations,

@@ -61,6 +61,8 @@ pub struct RefSettings {
     pub duration: f64,
     /// Averages start at this time [s].
     pub warmup: f64,
+    /// Upper limit of the ω integral of g_r (3.51) [rad/s]; `None`: ka = 60.
+    pub omega_max: Option<f64>,
 }
 
 impl Default for RefSettings {
@@ -71,14 +73,15 @@ impl Default for RefSettings {
             memory: 40.0,
             duration: 7200.0,
             warmup: 0.0,
+            omega_max: None,
         }
     }
 }
 
 /// Memory function g_r(k dt), k = 0..=n, by Simpson in ω up to ka = 60.
-pub fn memory_kernel(h: &Hemisphere, dt: f64, window: f64) -> Vec<f64> {
+pub fn memory_kernel(h: &Hemisphere, dt: f64, window: f64, omega_max: Option<f64>) -> Vec<f64> {
     let n = (window / dt).round() as usize;
-    let w_max = h.omega_from_ka(60.0);
+    let w_max = omega_max.unwrap_or_else(|| h.omega_from_ka(60.0));
     let m = 24000usize; // even
     let dw = w_max / m as f64;
     let b: Vec<f64> = (0..=m).map(|i| h.damping_heave(i as f64 * dw)).collect();
@@ -363,7 +366,7 @@ pub fn simulate(
     let dt = set.dt;
     let ns = set.substeps.max(1);
     let hs = dt / ns as f64;
-    let kernel = memory_kernel(h, dt, set.memory);
+    let kernel = memory_kernel(h, dt, set.memory, set.omega_max);
     let nk = kernel.len();
     let exc = Excitation::new(h, waves, 0.5 * hs, set.duration + dt);
     let mass = h.mass() + 0.5 * h.mass();

@@ -1,0 +1,343 @@
+//! The hydraulic circuit as a [`Pto`] of the Cummins solver (MODEL.md §7; chapter §3.7.4–3.7.6).
+//!
+//! Force decomposition (see [`crate::pto`]):
+//! - Coulomb element on the heave DOF with level `Φ = Sc (p1 − p2)` (state dependent) and
+//!   release factor `R` (3.92, §3.7.6);
+//! - smooth part: the pressure losses `−k Sc³ ξ'|ξ'|` of (3.88) (zero by default);
+//! - added mass: the fluid inertia `I Sc²` of (3.88) (zero by default). The fluid column moves
+//!   with the buoy whenever the buoy moves and is still when the buoy is held, where the
+//!   acceleration is zero anyway, so a constant added mass is exact.
+//!
+//! Internal states `z` (integrated by the solver with the body):
+//!
+//! | index | state | unit | derivative |
+//! |---|---|---|---|
+//! | 0 | HP gas volume `V1` | m³ | `q_m − Sc |ξ'|` (3.90) |
+//! | 1 | absorbed energy `∫ Φ |ξ'| dt` (+ losses) | J | (3.93) |
+//! | 2 | machine energy `∫ P_m dt` | J | `(p1 − p2) q_m` |
+//! | 3 | `∫ P_m² dt` | W² s | for σ(P_m) |
+//! | 4, 5 | `∫ p1 dt`, `∫ p2 dt` | Pa s | |
+//! | 6, 7 | `∫ T1 dt`, `∫ T2 dt` | K s | `T_i = p_i v_i / R` |
+//! | 8 | pumped volume `∫ q dt` | m³ | `Sc |ξ'|` |
+//! | 9 | loss energy `∫ k q³ dt` | J | |
+//!
+//! The quadrature states make the run's time averages exact to the integrator's order (no
+//! sampling error at stick–slip events); [`HydraulicPto::summary`] turns two snapshots of `z`
+//! into a [`RunSummary`].
+
+use nalgebra::DMatrix;
+
+use super::circuit::HydraulicConfig;
+use super::error::HydraulicError;
+use super::gas::{GasCharge, GasState};
+use super::results::{check_gas, RunSummary};
+use crate::error::TimeError;
+use crate::pto::{CoulombElement, Pto};
+
+/// Number of internal states of [`HydraulicPto`].
+pub const HYDRAULIC_STATES: usize = 10;
+
+/// Index of the HP gas volume in the internal state vector.
+pub const STATE_VOL1: usize = 0;
+
+/// Statistics of the body motion over an averaging window (from the solver).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotionStats {
+    /// Fraction of the window the stroke is held.
+    pub held_fraction: f64,
+    /// Largest `|ξ|` [m].
+    pub max_displacement: f64,
+    /// Largest `|ξ'|` [m/s].
+    pub max_velocity: f64,
+}
+
+/// The hydraulic PTO of Fig. 3.14 acting on one DOF (heave) of an `n`-DOF model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HydraulicPto {
+    /// Circuit parameters.
+    pub config: HydraulicConfig,
+    /// Entropy constants Θ1, Θ2.
+    pub charge: GasCharge,
+    /// HP gas volume at `t = 0` [m³].
+    pub initial_vol1: f64,
+    n: usize,
+    dof: usize,
+}
+
+impl HydraulicPto {
+    /// The PTO on a single-DOF (heave) model, charged with `charge`, starting from HP gas
+    /// volume `initial_vol1` [m³] (must lie in `(0, V0)` with both pressures below the limit).
+    pub fn new(
+        config: HydraulicConfig,
+        charge: GasCharge,
+        initial_vol1: f64,
+    ) -> Result<Self, HydraulicError> {
+        Self::on_dof(1, 0, config, charge, initial_vol1)
+    }
+
+    /// The PTO starting from a gas state (e.g. [`super::Accumulators::state_at`]); the charge is
+    /// the one that puts the gas at that state.
+    pub fn from_state(config: HydraulicConfig, state: &GasState) -> Result<Self, HydraulicError> {
+        let charge = config.accumulators.charge_for(state);
+        Self::new(config, charge, state.vol1)
+    }
+
+    /// The PTO acting on DOF `dof` of an `n`-DOF model.
+    pub fn on_dof(
+        n: usize,
+        dof: usize,
+        config: HydraulicConfig,
+        charge: GasCharge,
+        initial_vol1: f64,
+    ) -> Result<Self, HydraulicError> {
+        config.validate()?;
+        if dof >= n {
+            return Err(HydraulicError::out_of_range(
+                "hydraulic PTO dof",
+                dof,
+                &format!("0 ≤ dof < {n}"),
+            ));
+        }
+        for (f, v) in [("theta1", charge.theta1), ("theta2", charge.theta2)] {
+            super::error::positive(f, v)?;
+        }
+        let v0 = config.accumulators.v0;
+        if !(initial_vol1 > 0.0 && initial_vol1 < v0) {
+            return Err(HydraulicError::out_of_range(
+                "initial HP gas volume",
+                initial_vol1,
+                &format!("0 < V1 < gas-volume = {v0} m³"),
+            ));
+        }
+        check_gas(&config, &charge, 0.0, initial_vol1)?;
+        Ok(HydraulicPto {
+            config,
+            charge,
+            initial_vol1,
+            n,
+            dof,
+        })
+    }
+
+    /// The DOF index the ram acts on.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The time averages between two snapshots `(t, z)` of the internal state (e.g. the end
+    /// of a warm-up and the end of the run), with the body statistics of the same window
+    /// from the solver.
+    pub fn summary(
+        &self,
+        (t0, z0): (f64, &[f64]),
+        (t1, z1): (f64, &[f64]),
+        motion: &MotionStats,
+    ) -> Result<RunSummary, HydraulicError> {
+        if z0.len() != HYDRAULIC_STATES || z1.len() != HYDRAULIC_STATES {
+            return Err(HydraulicError::Solver(format!(
+                "hydraulic PTO state has {} / {} entries, expected {HYDRAULIC_STATES}",
+                z0.len(),
+                z1.len()
+            )));
+        }
+        let dur = t1 - t0;
+        if dur.is_nan() || dur <= 0.0 {
+            return Err(HydraulicError::out_of_range(
+                "averaging window",
+                dur,
+                "a duration > 0 s",
+            ));
+        }
+        let m = |i: usize| (z1[i] - z0[i]) / dur;
+        let acc = &self.config.accumulators;
+        let du = acc.stored_energy(&self.charge, z1[STATE_VOL1])
+            - acc.stored_energy(&self.charge, z0[STATE_VOL1]);
+        let (p_abs, p_m, p_loss) = (m(1), m(2), m(9));
+        let var = (m(3) - p_m * p_m).max(0.0);
+        let (p1, p2) = (m(4), m(5));
+        let q = m(8);
+        Ok(RunSummary {
+            duration: dur,
+            mean_power: p_abs,
+            loss_power: p_loss,
+            machine_power: p_m,
+            machine_power_std: var.sqrt(),
+            p1_mean: p1,
+            p2_mean: p2,
+            p1_max: f64::NAN,
+            t1_mean: m(6),
+            t2_mean: m(7),
+            force_mean: self.config.ram_area * (p1 - p2),
+            ram_flow_mean: q,
+            machine_flow_mean: q + (z1[STATE_VOL1] - z0[STATE_VOL1]) / dur,
+            max_displacement: motion.max_displacement,
+            max_velocity: motion.max_velocity,
+            held_fraction: motion.held_fraction,
+            stored_energy_change: du,
+            energy_balance_error: if p_abs > 0.0 {
+                (p_abs - p_loss - p_m - du / dur) / p_abs
+            } else {
+                0.0
+            },
+            control_g: self.config.machine.control_g(),
+        })
+    }
+}
+
+impl Pto for HydraulicPto {
+    fn n_dofs(&self) -> usize {
+        self.n
+    }
+
+    fn describe(&self) -> String {
+        let c = &self.config;
+        let a = &c.accumulators;
+        let law = match c.machine {
+            super::MachineLaw::Controlled { g } => format!("q_m = G Sc Φ, G = {g:.4e} s/kg"),
+            super::MachineLaw::Pelton { kt } => format!("Pelton K_t = {kt:.4e} kg/m^7"),
+            super::MachineLaw::Motor {
+                displacement,
+                speed,
+            } => format!("motor λ_m = {displacement:.4e} m^3/rad at {speed} rad/s"),
+        };
+        format!(
+            "hydraulic PTO Sc = {} m^2, m1 = {} kg, m2 = {} kg, V0 = {} m^3, {law}, R = {}",
+            c.ram_area, a.m1, a.m2, a.v0, c.latching_r
+        )
+    }
+
+    fn n_states(&self) -> usize {
+        HYDRAULIC_STATES
+    }
+
+    fn state_names(&self) -> Vec<String> {
+        [
+            "hp_gas_volume_m3",
+            "absorbed_energy_J",
+            "machine_energy_J",
+            "machine_power_sq_integral_W2s",
+            "p1_integral_Pa_s",
+            "p2_integral_Pa_s",
+            "t1_integral_K_s",
+            "t2_integral_K_s",
+            "pumped_volume_m3",
+            "loss_energy_J",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    }
+
+    fn initial_state(&self) -> Vec<f64> {
+        let mut z = vec![0.0; HYDRAULIC_STATES];
+        z[STATE_VOL1] = self.initial_vol1;
+        z
+    }
+
+    fn smooth_force(&self, _t: f64, _x: &[f64], v: &[f64], _z: &[f64], force: &mut [f64]) {
+        force.iter_mut().for_each(|f| *f = 0.0);
+        if self.config.loss_k > 0.0 {
+            force[self.dof] = self.config.loss_force(v[self.dof]);
+        }
+    }
+
+    fn coulomb(&self) -> Option<CoulombElement> {
+        let mut d = vec![0.0; self.n];
+        d[self.dof] = 1.0;
+        Some(CoulombElement {
+            direction: d,
+            release_factor: self.config.latching_r,
+        })
+    }
+
+    fn coulomb_level(&self, _t: f64, z: &[f64]) -> f64 {
+        self.config.coulomb_force(&self.charge, z[STATE_VOL1])
+    }
+
+    fn state_derivative(&self, _t: f64, _x: &[f64], v: &[f64], z: &[f64], dz: &mut [f64]) {
+        let c = &self.config;
+        let acc = &c.accumulators;
+        let vol1 = z[STATE_VOL1];
+        let (p1, p2) = acc.pressures(&self.charge, vol1);
+        let dp = p1 - p2;
+        let u = v[self.dof];
+        let q = c.ram_flow(u);
+        let qm = c.machine.flow(c.ram_area, dp);
+        let pm = dp.max(0.0) * qm;
+        let loss = c.loss_k * q * q * q;
+        let r = acc.gas.gas_constant;
+        dz[0] = qm - q;
+        dz[1] = c.ram_area * dp.max(0.0) * u.abs() + loss;
+        dz[2] = pm;
+        dz[3] = pm * pm;
+        dz[4] = p1;
+        dz[5] = p2;
+        dz[6] = p1 * vol1 / (acc.m1 * r);
+        dz[7] = p2 * (acc.v0 - vol1) / (acc.m2 * r);
+        dz[8] = q;
+        dz[9] = loss;
+    }
+
+    fn check_state(&self, t: f64, z: &[f64]) -> Result<(), String> {
+        check_gas(&self.config, &self.charge, t, z[STATE_VOL1]).map_err(|e| e.to_string())
+    }
+
+    fn added_mass(&self) -> Option<DMatrix<f64>> {
+        let mi = self.config.fluid_added_mass();
+        if mi > 0.0 {
+            let mut m = DMatrix::zeros(self.n, self.n);
+            m[(self.dof, self.dof)] = mi;
+            Some(m)
+        } else {
+            None
+        }
+    }
+
+    fn output_names(&self) -> Vec<String> {
+        [
+            "p1_bar",
+            "p2_bar",
+            "coulomb_force_N",
+            "machine_flow_m3_s",
+            "machine_power_W",
+            "t1_K",
+            "t2_K",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    }
+
+    fn outputs(&self, _t: f64, _x: &[f64], _v: &[f64], z: &[f64], out: &mut [f64]) {
+        let c = &self.config;
+        let vol1 = z[STATE_VOL1];
+        let (p1, p2) = c.accumulators.pressures(&self.charge, vol1);
+        let (t1, t2) = c.accumulators.temperatures(&self.charge, vol1);
+        let qm = c.machine.flow(c.ram_area, p1 - p2);
+        out[0] = p1 / 1e5;
+        out[1] = p2 / 1e5;
+        out[2] = c.ram_area * (p1 - p2).max(0.0);
+        out[3] = qm;
+        out[4] = (p1 - p2).max(0.0) * qm;
+        out[5] = t1;
+        out[6] = t2;
+    }
+}
+
+impl From<HydraulicError> for TimeError {
+    fn from(e: HydraulicError) -> Self {
+        match e {
+            HydraulicError::Time(t) => t,
+            HydraulicError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => TimeError::OutOfRange {
+                field,
+                value,
+                allowed,
+            },
+            other => TimeError::Invalid(other.to_string()),
+        }
+    }
+}
