@@ -90,7 +90,7 @@ pub fn haskind_excitation_from_damping(
 }
 
 /// `∫_{−π}^{π} f(β) dβ` from samples `values[i] = f(headings[i])` of a 2π-periodic function
-/// [rad]: the headings are reduced modulo 2π and sorted, and the periodic trapezoidal rule
+/// \[rad\]: the headings are reduced modulo 2π and sorted, and the periodic trapezoidal rule
 /// is applied (node weight = half the sum of the gaps to its neighbours, wrapping round).
 /// On equally spaced headings this is exact for trigonometric polynomials of degree < N, so
 /// spectrally accurate for smooth `|Γ(β)|²`. One heading gives `2π f(β₀)` (an
@@ -195,12 +195,12 @@ pub enum HeadingCoverage {
     /// `2π|Γ(β₀)|²`, `π|Γ(β₀)|²/cos²β₀` or `π|Γ(β₀)|²/sin²β₀`; a DOF whose factor vanishes at
     /// `β₀` (e.g. sway at β₀ = 0) is skipped. Heave gives (3.40).
     Axisymmetric {
-        /// The heading β₀ [rad] at which the excitation is read.
+        /// The heading β₀ \[rad\] at which the excitation is read.
         heading: f64,
     },
-    /// Headings [rad] covering the whole circle (3.39).
+    /// Headings \[rad\] covering the whole circle (3.39).
     FullCircle(Vec<f64>),
-    /// Bodies symmetric about the `x–z` plane: headings in `[0, π]` [rad] are mirrored to
+    /// Bodies symmetric about the `x–z` plane: headings in `[0, π]` \[rad\] are mirrored to
     /// `−β` (`|Γ_j(−β)| = |Γ_j(β)|` for every mode), then integrated over the circle.
     MirrorXz(Vec<f64>),
 }

@@ -385,7 +385,7 @@ pub struct Hemisphere {
 }
 
 impl Hemisphere {
-    /// A hemisphere of radius `radius` [m] in water of density `density` [kg/m³] under
+    /// A hemisphere of radius `radius` \[m\] in water of density `density` [kg/m³] under
     /// gravity `gravity` [m/s²]; each must be finite and > 0.
     pub fn new(radius: f64, density: f64, gravity: f64) -> Result<Self, HydroError> {
         for (field, v, unit) in [
@@ -419,7 +419,7 @@ impl Hemisphere {
         })
     }
 
-    /// Radius `a` [m].
+    /// Radius `a` \[m\].
     pub fn radius(&self) -> f64 {
         self.radius
     }
@@ -435,7 +435,8 @@ impl Hemisphere {
     }
 
     /// Angular frequency [rad/s] for a dimensionless period `T* = T √(g/a)` (MODEL.md §3):
-    /// `ω = 2π/T = (2π/T*) √(g/a)`, so that `ka = (2π/T*)²`.
+    /// `ω = 2π/T = (2π/T*) √(g/a)`, so that `ka = (2π/T*)²`. Meant for `T* > 0`; other
+    /// values give a non-physical (negative, infinite or NaN) result, never a panic.
     pub fn omega_from_t_star(&self, t_star: f64) -> f64 {
         2.0 * PI / t_star * (self.gravity / self.radius).sqrt()
     }
@@ -446,7 +447,7 @@ impl Hemisphere {
         self.density * self.radius.powf(2.5) * self.gravity.sqrt()
     }
 
-    /// Body mass `m = ρ (2/3)π a³` [kg], also the scale of `A*` and `B*/ω` (3.66).
+    /// Body mass `m = ρ (2/3)π a³` \[kg\], also the scale of `A*` and `B*/ω` (3.66).
     ///
     /// Note: this inherent method shadows [`Hydrodynamics::mass`] (the `1 × 1` matrix) in
     /// method-call syntax on a `Hemisphere`; call `Hydrodynamics::mass(&h)` for the matrix.
@@ -459,12 +460,12 @@ impl Hemisphere {
         self.density * self.gravity * PI * self.radius * self.radius
     }
 
-    /// Water-plane area `S_cs = π a²` [m²].
+    /// Water-plane area `S_cs = π a²` \[m²\].
     pub fn waterplane_area(&self) -> f64 {
         PI * self.radius * self.radius
     }
 
-    /// Heave added mass `A(ω) = A*(ka)·(2/3)πρa³` [kg] (3.66).
+    /// Heave added mass `A(ω) = A*(ka)·(2/3)πρa³` \[kg\] (3.66).
     pub fn added_mass_heave(&self, omega: f64) -> f64 {
         added_mass_star(self.ka(omega)) * self.mass()
     }

@@ -10,8 +10,8 @@
 //! | `source` | string | provenance (solver, mesh, settings) |
 //! | `density` | number | water density ρ [kg/m³], > 0 |
 //! | `gravity` | number | g [m/s²], > 0 |
-//! | `depth` | `"infinite"` or number | water depth h [m], > 0 |
-//! | `bodies` | array of objects | `{"name", "volume"?, "centre_of_gravity"?, "centre_of_buoyancy"?, "reference_point"}`: name string; volume [m³] or null; points `[x, y, z]` [m] or null |
+//! | `depth` | `"infinite"` or number | water depth h \[m\], > 0 |
+//! | `bodies` | array of objects | `{"name", "volume"?, "centre_of_gravity"?, "centre_of_buoyancy"?, "reference_point"}`: name string; volume \[m³\] or null; points `[x, y, z]` \[m\] or null |
 //! | `dofs` | array of objects | `{"body": index, "mode": "surge"…"yaw"}`, the matrix order (`n` entries) |
 //! | `omega` | array (`N_ω`) | angular frequencies [rad/s], > 0, strictly ascending |
 //! | `added_mass` | `[N_ω][n][n]` | A(ω) [kg, kg·m, kg·m²] (3.17) |
@@ -20,7 +20,7 @@
 //! | `added_mass_zero` | `[n][n]` or null (optional) | A(0) |
 //! | `hydrostatic_stiffness` | `[n][n]` | [N/m, N·m/rad, …] (3.9) |
 //! | `mass` | `[n][n]` | rigid-body mass matrix [kg, kg·m, kg·m²] |
-//! | `headings` | array (`N_β`) | wave headings β [rad] |
+//! | `headings` | array (`N_β`) | wave headings β \[rad\] |
 //! | `excitation_re`, `excitation_im` | `[N_β][N_ω][n]` | Γ(ω, β) per unit wave amplitude [N/m, N·m/m], phase relative to the elevation at the origin, time factor `exp(+iωt)` (MODEL.md §0) |
 //!
 //! Matrices are row-major nested arrays (`m[i][j]` = row `i`, column `j`). Numbers are
@@ -596,7 +596,7 @@ fn strip(e: HydroError) -> String {
 }
 
 /// Tabulate any model at the frequencies `omega` [rad/s] (> 0, strictly ascending, inside
-/// `model.omega_range()`) and wave headings `headings` [rad] (finite, at least one):
+/// `model.omega_range()`) and wave headings `headings` \[rad\] (finite, at least one):
 /// A, B and Γ at each, plus A(∞), stiffness and mass; `A(0)` is included when the model's
 /// range starts at 0 (e.g. the analytic [`crate::Hemisphere`]). The result interpolates by
 /// PCHIP between the nodes (see [`HydroData`]).
@@ -671,7 +671,7 @@ pub fn sample_hydrodynamics(
 
 impl HydroData {
     /// [`sample_hydrodynamics`]: tabulate any model at the given frequencies [rad/s] and
-    /// headings [rad].
+    /// headings \[rad\].
     pub fn sample(
         model: &dyn Hydrodynamics,
         omega: &[f64],

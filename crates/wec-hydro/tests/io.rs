@@ -279,6 +279,4 @@ fn writing_refuses_non_finite_values_and_leaves_no_partial_file() {
         other => panic!("{other:?}"),
     }
     assert!(dir.entries().is_empty());
-    // A relative path with no directory part works (writes in the current directory).
-    let _ = d.hydrostatic_stiffness.nrows();
 }
