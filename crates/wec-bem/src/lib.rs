@@ -13,6 +13,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod error;
+pub mod green;
 pub mod hydrostatics;
 pub mod mesh;
 pub mod rankine;

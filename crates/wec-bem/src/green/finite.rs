@@ -1,0 +1,3 @@
+//! Finite depth (todo)
+/// placeholder
+pub struct FiniteDepthGreen;
