@@ -25,6 +25,7 @@ use wec_hydro::Hydrodynamics;
 use wec_waves::components::WaveComponents;
 use wec_waves::dispersion::{regular_wave_power, wavenumber};
 
+pub mod multibody;
 pub mod optim;
 
 /// Errors of the frequency-domain model.
