@@ -272,9 +272,21 @@ fn figures_are_written_all_or_nothing() {
     }
     let csv = std::fs::read_to_string(dir.join("fig3_08.csv")).unwrap();
     assert!(
-        csv.starts_with("C* = 0.5: T*,C* = 0.5: P / Pmax"),
+        csv.starts_with("C* = 0.5: T* = T (g/a)^1/2,C* = 0.5: P / Pmax"),
         "{}",
         &csv[..80]
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn negative_list_values_are_range_errors() {
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "5", "--ka", "-1,2"],
+        "--ka",
+    );
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "5", "--period", "9,-2"],
+        "--period",
+    );
 }

@@ -20,19 +20,19 @@ pub enum HydroCommand {
 #[derive(Args, Debug)]
 pub struct HemisphereArgs {
     /// Radius a [m] (> 0).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub radius: f64,
     /// Dimensionless frequencies ka = ω²a/g (comma-separated, > 0).
-    #[arg(long, conflicts_with_all = ["omega", "period"])]
+    #[arg(long, conflicts_with_all = ["omega", "period"], allow_hyphen_values = true)]
     pub ka: Option<String>,
     /// Angular frequencies ω [rad/s] (comma-separated, > 0).
-    #[arg(long, conflicts_with_all = ["ka", "period"])]
+    #[arg(long, conflicts_with_all = ["ka", "period"], allow_hyphen_values = true)]
     pub omega: Option<String>,
     /// Wave periods T [s] (comma-separated, > 0).
-    #[arg(long, conflicts_with_all = ["ka", "omega"])]
+    #[arg(long, conflicts_with_all = ["ka", "omega"], allow_hyphen_values = true)]
     pub period: Option<String>,
     /// Water density ρ [kg/m³].
-    #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY)]
+    #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_negative_numbers = true)]
     pub density: f64,
 }
 
