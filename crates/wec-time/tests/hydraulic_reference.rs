@@ -255,3 +255,121 @@ fn explore_seeds_3_7_5() {
         }
     }
 }
+
+#[test]
+#[ignore]
+fn explore_naive_events() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let w = WaveComponents::regular(0.667, 2.0 * std::f64::consts::PI / 9.0, 0.0);
+    for &ns in &[1, 2, 10] {
+        for &(r, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+            let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45).unwrap();
+            let set = RefSettings {
+                duration: 2100.0,
+                warmup: 300.0,
+                substeps: ns,
+                naive_events: true,
+                ..Default::default()
+            };
+            let sol = run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default()).unwrap();
+            line(&format!("naive ns={ns} R={r}"), &sol.output, 1e3);
+        }
+    }
+    let cfg = HydraulicConfig::chapter_3_7_5();
+    let waves = pm_sea(1.5, 11.0, 1);
+    for &ns in &[1, 10] {
+        let set = RefSettings {
+            substeps: ns,
+            naive_events: true,
+            ..Default::default()
+        };
+        let sol = run_hydraulic(&h, &waves, cfg, &set, &ThermalOptions::default()).unwrap();
+        line(&format!("naive ns={ns} 3.7.5"), &sol.output, 2.25e3);
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_fig3_15() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let hs = 2.0;
+    for &te in &[5.0, 7.0, 9.0, 11.0, 13.0] {
+        let waves = pm_sea(hs, te, 1);
+        let mut row = String::new();
+        for k in 1..=12 {
+            let phi_hs = 20e3 * k as f64;
+            let set = RefSettings {
+                duration: 900.0,
+                ..Default::default()
+            };
+            let s = simulate(
+                &h,
+                &waves,
+                RefPto::Coulomb {
+                    force: phi_hs * hs,
+                    r: 1.0,
+                },
+                &set,
+            )
+            .unwrap();
+            row += &format!(" {:.2}", s.mean_power / hs / hs / 1e3);
+        }
+        println!("Te={te}: {row}");
+    }
+}
+
+/// What-if: the converged charge, but the run starts from a different gas state (e.g. both
+/// accumulators at the same pressure) and the average includes the start-up.
+#[test]
+#[ignore]
+fn explore_cold_start() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let w = WaveComponents::regular(0.667, 2.0 * std::f64::consts::PI / 9.0, 0.0);
+    for &(r, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+        let cfg = HydraulicConfig::chapter_3_7_6(g, r, 3.45).unwrap();
+        let set = RefSettings {
+            duration: 2100.0,
+            warmup: 300.0,
+            ..Default::default()
+        };
+        let sol = run_hydraulic(&h, &w, cfg, &set, &ThermalOptions::default()).unwrap();
+        let acc = cfg.accumulators;
+        let charge = sol.charge;
+        // HP gas volume at which p1 − p2 = frac · Δp̄ (bisection on V1).
+        let dp_mean = sol.output.p1_mean - sol.output.p2_mean;
+        for &frac in &[0.0, 0.25, 0.5, 1.0] {
+            let (mut lo, mut hi) = (1e-6, acc.v0 - 1e-6);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                let (p1, p2) = acc.pressures(&charge, mid);
+                if p1 - p2 > frac * dp_mean {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let vol1 = 0.5 * (lo + hi);
+            for &dur in &[1800.0, 7200.0] {
+                let s = simulate(
+                    &h,
+                    &w,
+                    RefPto::Hydraulic {
+                        config: cfg,
+                        charge,
+                        vol1,
+                    },
+                    &RefSettings {
+                        duration: dur,
+                        ..Default::default()
+                    },
+                )
+                .unwrap();
+                line(
+                    &format!("R={r} start dp={frac}·mean, window 0..{dur}"),
+                    &s,
+                    1e3,
+                );
+            }
+        }
+    }
+}

@@ -63,6 +63,8 @@ pub struct RefSettings {
     pub warmup: f64,
     /// Upper limit of the ω integral of g_r (3.51) [rad/s]; `None`: ka = 60.
     pub omega_max: Option<f64>,
+    /// Crude events for a what-if study: stops and releases only at substep ends.
+    pub naive_events: bool,
 }
 
 impl Default for RefSettings {
@@ -74,6 +76,7 @@ impl Default for RefSettings {
             duration: 7200.0,
             warmup: 0.0,
             omega_max: None,
+            naive_events: false,
         }
     }
 }
@@ -190,6 +193,7 @@ struct Model<'a> {
     mu0: f64,
     t0: f64,
     mu_slope: f64,
+    naive: bool,
 }
 
 impl Model<'_> {
@@ -286,6 +290,11 @@ impl Model<'_> {
                     if y1[1] * s > 0.0 {
                         y = y1;
                         t = t_end;
+                    } else if self.naive {
+                        y = y1;
+                        y[1] = 0.0;
+                        t = t_end;
+                        mode = self.mode_at_rest(t, &y);
                     } else {
                         // Root of ξ' on the cubic Hermite interpolant.
                         let a0 = self.rhs(t, &y, mode)[1];
@@ -332,6 +341,10 @@ impl Model<'_> {
                     if release(t_end, &y1) <= 0.0 {
                         y = y1;
                         t = t_end;
+                    } else if self.naive {
+                        y = y1;
+                        t = t_end;
+                        mode = Mode::Slip(self.f_h(t, &y).signum());
                     } else {
                         let (mut lo, mut hi) = (0.0, hh);
                         for _ in 0..50 {
@@ -378,6 +391,7 @@ pub fn simulate(
         mu0: 0.0,
         t0: 0.0,
         mu_slope: 0.0,
+        naive: set.naive_events,
     };
     let nsteps = (set.duration / dt).round() as usize;
     let nwarm = (set.warmup / dt).round() as usize;
