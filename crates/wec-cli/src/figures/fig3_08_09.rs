@@ -8,8 +8,20 @@ use wec_hydro::hemisphere::Hemisphere;
 use super::FigureOptions;
 use crate::plot::{FigureOutput, Legend, LinePlot, Series, Stroke};
 
-/// The curves of Figs 3.8–3.9: for each C*, `(T*, P/P_max, |X|/A_w)`.
-pub fn curves(n: usize) -> Result<Vec<(f64, Vec<f64>, Vec<f64>, Vec<f64>)>> {
+/// One curve family of Figs 3.8–3.9: C* and, over T*, P/P_max and |X|/A_w.
+pub struct Curve {
+    /// Dimensionless damping C* (3.67).
+    pub c_star: f64,
+    /// T* = T√(g/a).
+    pub t_star: Vec<f64>,
+    /// P/P_max (3.30, 3.37).
+    pub power_ratio: Vec<f64>,
+    /// |X|/A_w.
+    pub displacement: Vec<f64>,
+}
+
+/// The curves of Figs 3.8–3.9 at `n` values of T* in [4, 12].
+pub fn curves(n: usize) -> Result<Vec<Curve>> {
     // The dimensionless results do not depend on a or ρ; a = 5 m, sea water.
     let h = Hemisphere::new(5.0, wec_waves::SEA_WATER_DENSITY, wec_waves::GRAVITY)?;
     let mut out = Vec::new();
@@ -25,7 +37,12 @@ pub fn curves(n: usize) -> Result<Vec<(f64, Vec<f64>, Vec<f64>, Vec<f64>)>> {
             ps.push(r.power / p_max);
             xs.push(r.displacement[0].norm());
         }
-        out.push((c_star, ts, ps, xs));
+        out.push(Curve {
+            c_star,
+            t_star: ts,
+            power_ratio: ps,
+            displacement: xs,
+        });
     }
     Ok(out)
 }
@@ -48,7 +65,16 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     );
     x.x_range = Some((4.0, 12.0));
     x.legend = Legend::UpperLeft;
-    for (i, (c, ts, ps, xs)) in data.into_iter().enumerate() {
+    for (
+        i,
+        Curve {
+            c_star: c,
+            t_star: ts,
+            power_ratio: ps,
+            displacement: xs,
+        },
+    ) in data.into_iter().enumerate()
+    {
         let label = format!("C* = {c:.1}");
         // Distinguishable in black and white too: the middle curve dashed.
         let stroke = if i == 1 {
