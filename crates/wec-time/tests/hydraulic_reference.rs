@@ -373,3 +373,31 @@ fn explore_cold_start() {
         }
     }
 }
+
+#[test]
+#[ignore]
+fn explore_thermal_history() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let waves = pm_sea(2.0, 9.0, 1);
+    let cfg = HydraulicConfig::chapter_3_7_6(4.2e-6, 16.0, 3.45).unwrap();
+    let set = RefSettings {
+        duration: 1800.0,
+        ..Default::default()
+    };
+    let opts = ThermalOptions {
+        max_iterations: 12,
+        accept_tolerance: 100.0,
+        ..Default::default()
+    };
+    let sol = run_hydraulic(&h, &waves, cfg, &set, &opts).unwrap();
+    for it in &sol.history {
+        println!(
+            "init dp={:.2} bar p1={:.1} -> T=({:.2},{:.2}) dp={:.2}",
+            (it.initial.p1 - it.initial.p2) / 1e5,
+            it.initial.p1 / 1e5,
+            it.averages.t1_mean,
+            it.averages.t2_mean,
+            it.averages.dp_mean / 1e5
+        );
+    }
+}

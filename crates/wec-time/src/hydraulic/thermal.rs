@@ -15,8 +15,13 @@
 //! 3. stop when `|T̄_i − T| ≤ tol` for both gases and the mean `Δp` moved by less than
 //!    `dp_rel_tol` (so that the run started at its own mean state and carries no start-up
 //!    transient of the accumulators);
-//! 4. otherwise `τ_i ← τ_i · T / T̄_i` (corrects the bias of the fluctuations, `T̄ ≠ T(v̄)`) and
-//!    `Δp ← Δp̄` (measured), and repeat.
+//! 4. otherwise `τ_i ← τ_i · T / T̄_i` (corrects the bias of the fluctuations, `T̄ ≠ T(v̄)`)
+//!    and `Δp ← Δp + ω (Δp̄ − Δp)` (towards the measured value), and repeat. The first
+//!    update of Δp takes the full step (`ω = 1`), later ones are under-relaxed
+//!    (`ω = relaxation`, 0.5 by default): in short windows the mean `Δp̄` of a run depends on
+//!    the state it starts from (the accumulators relax over minutes), with a slope near −1
+//!    for latching in irregular seas, which makes the undamped update oscillate between two
+//!    values.
 //!
 //! Convergence is typically reached in 2–4 runs: the first run finds `Δp̄`, the second corrects
 //! the fluctuation bias, which changes little afterwards. In strongly non-linear regimes
@@ -44,6 +49,8 @@ pub struct ThermalOptions {
     /// Largest temperature error [K] accepted when the iteration has not converged within
     /// `max_iterations` (default 3 K).
     pub accept_tolerance: f64,
+    /// Under-relaxation factor ω ∈ (0, 1] of the Δp updates after the first (default 0.5).
+    pub relaxation: f64,
 }
 
 impl Default for ThermalOptions {
@@ -54,6 +61,7 @@ impl Default for ThermalOptions {
             max_iterations: 8,
             initial_dp: 1.0e7,
             accept_tolerance: 3.0,
+            relaxation: 0.5,
         }
     }
 }
@@ -130,6 +138,13 @@ where
             "a finite pressure > 0 Pa",
         ));
     }
+    if !(opts.relaxation > 0.0 && opts.relaxation <= 1.0) {
+        return Err(HydraulicError::out_of_range(
+            "thermal relaxation",
+            opts.relaxation,
+            "0 < relaxation ≤ 1",
+        ));
+    }
     let mut tau1 = target;
     let mut tau2 = target;
     let mut dp = opts.initial_dp;
@@ -170,10 +185,15 @@ where
         if best.as_ref().is_none_or(|b| err < b.0) {
             best = Some((err, charge, initial, out));
         }
+        let w = if history.len() == 1 {
+            1.0
+        } else {
+            opts.relaxation
+        };
         tau1 *= target / avg.t1_mean;
         tau2 *= target / avg.t2_mean;
         // A run whose buoy never moved leaves Δp̄ → 0; keep the design point positive.
-        dp = avg.dp_mean.max(1.0e3);
+        dp = (dp + w * (avg.dp_mean - dp)).max(1.0e3);
     }
     if let Some((err, charge, initial, output)) = best {
         if err <= opts.accept_tolerance {
