@@ -3,12 +3,39 @@
 //! (3.61–3.62), the Cummins integrator (3.52) for `n` DOFs, and power take-off models with
 //! exact stick–slip (Coulomb damping and latching, (3.92)).
 //!
-//! Entry points: [`pto::Pto`] (the PTO trait; [`pto::LinearPto`], [`pto::CoulombPto`]).
+//! ```text
+//! MemoryFunctions::compute(&hydro, &MemoryOptions)      g_ij(t), A(∞), diagnostics
+//!   → Simulation::with_memory(&hydro, &memory, &WaveInput, &SimulationConfig)
+//!   → Simulation::run(&dyn Pto) → SimulationResult { series, summary, warnings }
+//! ```
+//!
+//! * [`memory`] — memory functions (3.51), reconstruction of A and B (3.48–3.49);
+//! * [`state_space`] — vector-fitted state-space radiation;
+//! * [`excitation`] — wave input and excitation synthesis (3.62);
+//! * [`pto`] — the [`Pto`] trait, [`LinearPto`], [`CoulombPto`];
+//! * [`solver`] — the integrator, stick–slip events;
+//! * [`output`] — time series, CSV, summary statistics;
+//! * [`freq`] — frequency-domain power (3.30)/(3.63) for comparison;
+//! * [`hydraulic`] — the hydraulic PTO of §3.7.
+
+// Dense small-matrix loops read best with explicit indices.
+#![allow(clippy::needless_range_loop)]
 
 pub mod error;
+pub mod excitation;
+pub mod freq;
+pub mod memory;
+pub mod output;
 pub mod pto;
+pub mod solver;
+pub mod state_space;
 
 pub mod hydraulic;
 
 pub use error::{TimeError, Warning, WarningKind};
+pub use excitation::WaveInput;
+pub use memory::{MemoryFunctions, MemoryOptions};
+pub use output::{SimulationResult, Summary, TimeSeries};
 pub use pto::{CoulombElement, CoulombPto, LinearPto, NoPto, Pto};
+pub use solver::{Averaging, RadiationMethod, Simulation, SimulationConfig};
+pub use state_space::{FitOptions, StateSpaceRadiation};

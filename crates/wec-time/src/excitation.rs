@@ -1,0 +1,311 @@
+//! Wave excitation in the time domain (MODEL.md §4; chapter (3.61)–(3.62)).
+//!
+//! For wave components `(ω_i, A_i, φ_i)` travelling towards β the excitation on DOF `d` is
+//! `f_e,d(t) = Σ_i Re[Γ_d(ω_i, β) A_i e^{i(ω_i t + φ_i)}] = Σ_i |F_di| cos(ω_i t + ψ_di)`
+//! (3.62; the phase of Γ adds to φ_i).
+//!
+//! # Synthesis cost
+//! The series is synthesised once per run on the solver grid `t_k = k h` by the three-term
+//! recurrence `u_{k+1} = 2 cos(ω_i h) u_k − u_{k−1}` for every component (two flops per
+//! component and sample, no cosine), re-synchronised from `cos` every 512 samples so that
+//! the round-off (which grows like `k ε / sin(ω_i h)`) stays below ~10⁻¹¹ of the amplitude.
+//! Values between grid points (RK4 half-steps, events) come from the 8-point Lagrange
+//! interpolant on the neighbouring grid samples: relative error ≈ 10⁻³ (ω h)⁸, i.e. below
+//! 2·10⁻⁸ for `ω h ≤ 0.25` (the chapter's spectrum at h = 0.1 s).
+//!
+//! # Ramp
+//! An optional ramp `r(t) = ½ (1 − cos(π t / T_r))` for `t < T_r` multiplies the force.
+
+use nalgebra::DVector;
+use num_complex::Complex64;
+use wec_hydro::Hydrodynamics;
+use wec_waves::components::WaveComponents;
+
+use crate::error::TimeError;
+
+/// The incident waves of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WaveInput {
+    /// No waves: free motion from the initial conditions.
+    Calm,
+    /// Linear wave components (a regular wave is a single component); see
+    /// [`wec_waves::components`].
+    Components(WaveComponents),
+}
+
+impl WaveInput {
+    /// A regular wave `η = A cos(ωt + φ)` at heading 0: amplitude [m], ω [rad/s], φ [rad].
+    pub fn regular(amplitude: f64, omega: f64, phase: f64) -> Self {
+        WaveInput::Components(WaveComponents::regular(amplitude, omega, phase))
+    }
+
+    /// The components (`None` for calm water).
+    pub fn components(&self) -> Option<&WaveComponents> {
+        match self {
+            WaveInput::Calm => None,
+            WaveInput::Components(c) => Some(c),
+        }
+    }
+
+    /// Check the components: finite, `ω > 0`, amplitudes ≥ 0, equal lengths.
+    pub fn validate(&self) -> Result<(), TimeError> {
+        if let WaveInput::Components(c) = self {
+            let m = c.omega.len();
+            if c.amplitude.len() != m || c.phase.len() != m {
+                return Err(TimeError::Invalid(format!(
+                    "wave components: {} frequencies, {} amplitudes, {} phases",
+                    m,
+                    c.amplitude.len(),
+                    c.phase.len()
+                )));
+            }
+            for i in 0..m {
+                let (w, a, p) = (c.omega[i], c.amplitude[i], c.phase[i]);
+                if !(w.is_finite() && w > 0.0) {
+                    return Err(TimeError::out_of_range(
+                        &format!("omega[{i}]"),
+                        w,
+                        "a finite number > 0 rad/s",
+                    ));
+                }
+                if !(a.is_finite() && a >= 0.0) {
+                    return Err(TimeError::out_of_range(
+                        &format!("amplitude[{i}]"),
+                        a,
+                        "a finite number ≥ 0 m",
+                    ));
+                }
+                if !p.is_finite() {
+                    return Err(TimeError::out_of_range(
+                        &format!("phase[{i}]"),
+                        p,
+                        "a finite number (rad)",
+                    ));
+                }
+            }
+            if !c.heading.is_finite() {
+                return Err(TimeError::out_of_range(
+                    "heading",
+                    c.heading,
+                    "a finite number (rad)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Highest frequency present [rad/s] (0 for calm water).
+    pub fn omega_max(&self) -> f64 {
+        self.components()
+            .map_or(0.0, |c| c.omega.iter().copied().fold(0.0, f64::max))
+    }
+}
+
+/// Complex excitation amplitudes `F_i = Γ(ω_i, β) A_i e^{iφ_i}` [N, N·m] of each component.
+pub fn component_forces(hydro: &dyn Hydrodynamics, wave: &WaveInput) -> Vec<DVector<Complex64>> {
+    match wave {
+        WaveInput::Calm => Vec::new(),
+        WaveInput::Components(c) => (0..c.omega.len())
+            .map(|i| {
+                let g = hydro.excitation(c.omega[i], c.heading);
+                let e = Complex64::from_polar(c.amplitude[i], c.phase[i]);
+                g.map(|x| x * e)
+            })
+            .collect(),
+    }
+}
+
+const PAD: usize = 4;
+const RESYNC: usize = 512;
+
+/// Excitation sampled on the solver grid, with interpolation in between.
+#[derive(Clone, Debug)]
+pub(crate) struct ExcitationSeries {
+    n: usize,
+    h: f64,
+    /// Row-major `[(k + PAD) * n + d]` for `t = k h`, `k = −PAD ..= steps + PAD`.
+    data: Vec<f64>,
+    ramp: Option<f64>,
+    /// Lagrange weights at the half step.
+    mid: [f64; 8],
+}
+
+/// Lagrange weights of nodes `j = −3..=4` at the fractional position `theta`.
+fn lagrange8(theta: f64) -> [f64; 8] {
+    let mut w = [0.0; 8];
+    for (a, wa) in w.iter_mut().enumerate() {
+        let ja = a as f64 - 3.0;
+        let mut p = 1.0;
+        for b in 0..8 {
+            if b != a {
+                let jb = b as f64 - 3.0;
+                p *= (theta - jb) / (ja - jb);
+            }
+        }
+        *wa = p;
+    }
+    w
+}
+
+impl ExcitationSeries {
+    /// Synthesise `f_e` at `t = k h`, `k = −PAD ..= steps + PAD`.
+    pub(crate) fn new(
+        n: usize,
+        forces: &[DVector<Complex64>],
+        omega: &[f64],
+        h: f64,
+        steps: usize,
+        ramp: Option<f64>,
+    ) -> Self {
+        let len = steps + 1 + 2 * PAD;
+        let mut data = vec![0.0; len * n];
+        let m = omega.len();
+        let c2: Vec<f64> = omega.iter().map(|w| 2.0 * (w * h).cos()).collect();
+        let mut prev = vec![0.0; m];
+        let mut cur = vec![0.0; m];
+        for d in 0..n {
+            let amp: Vec<f64> = forces.iter().map(|f| f[d].norm()).collect();
+            let psi: Vec<f64> = forces.iter().map(|f| f[d].arg()).collect();
+            let t_of = |k: usize| (k as f64 - PAD as f64) * h;
+            for k in 0..len {
+                let s = if k % RESYNC == 0 {
+                    // Re-synchronise: u(k) and u(k−1) from cos.
+                    let t = t_of(k);
+                    let mut s = 0.0;
+                    for i in 0..m {
+                        prev[i] = amp[i] * (omega[i] * (t - h) + psi[i]).cos();
+                        cur[i] = amp[i] * (omega[i] * t + psi[i]).cos();
+                        s += cur[i];
+                    }
+                    s
+                } else {
+                    let mut acc = [0.0f64; 4];
+                    let mut i = 0;
+                    while i + 4 <= m {
+                        for l in 0..4 {
+                            let nx = c2[i + l] * cur[i + l] - prev[i + l];
+                            prev[i + l] = cur[i + l];
+                            cur[i + l] = nx;
+                            acc[l] += nx;
+                        }
+                        i += 4;
+                    }
+                    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+                    while i < m {
+                        let nx = c2[i] * cur[i] - prev[i];
+                        prev[i] = cur[i];
+                        cur[i] = nx;
+                        s += nx;
+                        i += 1;
+                    }
+                    s
+                };
+                data[k * n + d] = s;
+            }
+        }
+        ExcitationSeries {
+            n,
+            h,
+            data,
+            ramp,
+            mid: lagrange8(0.5),
+        }
+    }
+
+    #[inline]
+    fn ramp_factor(&self, t: f64) -> f64 {
+        match self.ramp {
+            Some(tr) if t < tr => {
+                if t <= 0.0 {
+                    0.0
+                } else {
+                    0.5 * (1.0 - (std::f64::consts::PI * t / tr).cos())
+                }
+            }
+            _ => 1.0,
+        }
+    }
+
+    /// `f_e(t_step + τ)` for `0 ≤ τ ≤ h` into `out` (length n).
+    #[inline]
+    pub(crate) fn at(&self, step: usize, tau: f64, out: &mut [f64]) {
+        let n = self.n;
+        let t = step as f64 * self.h + tau;
+        let r = self.ramp_factor(t);
+        if tau == 0.0 {
+            let base = (step + PAD) * n;
+            for d in 0..n {
+                out[d] = r * self.data[base + d];
+            }
+            return;
+        }
+        if tau == self.h {
+            let base = (step + 1 + PAD) * n;
+            for d in 0..n {
+                out[d] = r * self.data[base + d];
+            }
+            return;
+        }
+        let w = if tau == 0.5 * self.h {
+            self.mid
+        } else {
+            lagrange8(tau / self.h)
+        };
+        // Nodes step−3 ..= step+4 → indices (step − 3 + PAD) ..
+        let k0 = step + PAD - 3;
+        for d in 0..n {
+            let mut s = 0.0;
+            for (j, wj) in w.iter().enumerate() {
+                s += wj * self.data[(k0 + j) * n + d];
+            }
+            out[d] = r * s;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recurrence_matches_direct_sum_and_interpolation_is_accurate() {
+        let omega: Vec<f64> = (0..225)
+            .map(|i| 0.1 * 6f64.sqrt() + 0.01 * i as f64)
+            .collect();
+        let forces: Vec<DVector<Complex64>> = omega
+            .iter()
+            .enumerate()
+            .map(|(i, _)| {
+                DVector::from_element(
+                    1,
+                    Complex64::from_polar(1.0 + 0.01 * i as f64, 0.37 * i as f64),
+                )
+            })
+            .collect();
+        let h = 0.1;
+        let steps = 20_000;
+        let s = ExcitationSeries::new(1, &forces, &omega, h, steps, None);
+        let direct = |t: f64| -> f64 {
+            omega
+                .iter()
+                .zip(&forces)
+                .map(|(w, f)| f[0].norm() * (w * t + f[0].arg()).cos())
+                .sum()
+        };
+        let scale: f64 = forces.iter().map(|f| f[0].norm()).sum();
+        let mut out = [0.0];
+        let mut worst_node = 0.0f64;
+        let mut worst_mid = 0.0f64;
+        for k in (0..steps).step_by(37) {
+            s.at(k, 0.0, &mut out);
+            worst_node = worst_node.max((out[0] - direct(k as f64 * h)).abs() / scale);
+            s.at(k, 0.5 * h, &mut out);
+            worst_mid = worst_mid.max((out[0] - direct((k as f64 + 0.5) * h)).abs() / scale);
+            s.at(k, 0.173 * h, &mut out);
+            worst_mid = worst_mid.max((out[0] - direct((k as f64 + 0.173) * h)).abs() / scale);
+        }
+        assert!(worst_node < 1e-11, "node error {worst_node}");
+        // ω_max h = 0.249: bound 1e-3 (ωh)^8 ≈ 1.5e-8.
+        assert!(worst_mid < 2e-8, "interpolation error {worst_mid}");
+    }
+}

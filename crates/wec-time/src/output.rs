@@ -1,0 +1,190 @@
+//! Results of a run: recorded time series, CSV output and summary statistics
+//! (MODEL.md §2, §5, §7; (3.28), (3.29), (3.30), (3.63), (3.93)–(3.94)).
+
+use std::io::Write;
+
+use crate::error::{TimeError, Warning};
+
+/// Recorded time series (one sample every `record_every` steps).
+///
+/// Per-DOF series are indexed `[dof][sample]`. Units: positions m (rad for rotations),
+/// velocities m/s (rad/s), accelerations m/s² (rad/s²), forces N (N·m), power W.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct TimeSeries {
+    /// DOF labels (`"heave"`, `"float_heave"`, …).
+    pub dof_labels: Vec<String>,
+    /// True for rotational DOFs (roll, pitch, yaw).
+    pub rotational: Vec<bool>,
+    /// Times [s].
+    pub time: Vec<f64>,
+    /// Positions ξ.
+    pub position: Vec<Vec<f64>>,
+    /// Velocities ξ'.
+    pub velocity: Vec<Vec<f64>>,
+    /// Accelerations ξ''.
+    pub acceleration: Vec<Vec<f64>>,
+    /// Excitation force f_e (3.62).
+    pub excitation: Vec<Vec<f64>>,
+    /// Radiation memory force `∫ g(t−τ) ξ'(τ) dτ` (enters (3.52) with a minus sign).
+    pub radiation_memory: Vec<Vec<f64>>,
+    /// Total PTO force f_PTO (smooth + Coulomb/holding force).
+    pub pto_force: Vec<Vec<f64>>,
+    /// Instantaneous PTO power `−f_PTO · ξ'` (3.29, 3.93) [W].
+    pub pto_power: Vec<f64>,
+    /// Instantaneous absorbed power `(f_e + f_r − f_hydrostatic) · ξ'` (3.28) [W].
+    pub absorbed_power: Vec<f64>,
+    /// True where the Coulomb stroke is held still (stick phase).
+    pub held: Vec<bool>,
+    /// Names of the PTO internal states (with units).
+    pub pto_state_names: Vec<String>,
+    /// PTO internal states `[state][sample]`.
+    pub pto_states: Vec<Vec<f64>>,
+    /// Names of the PTO extra outputs (with units).
+    pub pto_output_names: Vec<String>,
+    /// PTO extra outputs `[output][sample]`.
+    pub pto_outputs: Vec<Vec<f64>>,
+}
+
+fn units(rot: bool) -> (&'static str, &'static str, &'static str, &'static str) {
+    if rot {
+        ("rad", "rad_per_s", "rad_per_s2", "Nm")
+    } else {
+        ("m", "m_per_s", "m_per_s2", "N")
+    }
+}
+
+impl TimeSeries {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    /// True when nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    /// CSV column names, with units: `time_s`, `heave_m`, `heave_velocity_m_per_s`,
+    /// `heave_acceleration_m_per_s2`, `heave_excitation_N`, `heave_radiation_memory_N`,
+    /// `heave_pto_force_N`, …, `pto_power_W`, `absorbed_power_W`, `held`, then the PTO's
+    /// state and output names.
+    pub fn column_names(&self) -> Vec<String> {
+        let mut c = vec!["time_s".to_string()];
+        for (l, &r) in self.dof_labels.iter().zip(&self.rotational) {
+            let (p, v, a, f) = units(r);
+            c.push(format!("{l}_{p}"));
+            c.push(format!("{l}_velocity_{v}"));
+            c.push(format!("{l}_acceleration_{a}"));
+            c.push(format!("{l}_excitation_{f}"));
+            c.push(format!("{l}_radiation_memory_{f}"));
+            c.push(format!("{l}_pto_force_{f}"));
+        }
+        c.push("pto_power_W".into());
+        c.push("absorbed_power_W".into());
+        c.push("held".into());
+        c.extend(self.pto_state_names.iter().cloned());
+        c.extend(self.pto_output_names.iter().cloned());
+        c
+    }
+
+    /// Write the series as CSV (header [`TimeSeries::column_names`], one row per sample,
+    /// full `f64` round-trip precision).
+    pub fn write_csv<W: Write>(&self, mut w: W) -> Result<(), TimeError> {
+        let io = |e| TimeError::Io {
+            file: "writer".into(),
+            source: e,
+        };
+        writeln!(w, "{}", self.column_names().join(",")).map_err(io)?;
+        let mut line = String::new();
+        for k in 0..self.len() {
+            line.clear();
+            line.push_str(&format!("{}", self.time[k]));
+            for d in 0..self.dof_labels.len() {
+                for s in [
+                    &self.position,
+                    &self.velocity,
+                    &self.acceleration,
+                    &self.excitation,
+                    &self.radiation_memory,
+                    &self.pto_force,
+                ] {
+                    line.push_str(&format!(",{}", s[d][k]));
+                }
+            }
+            line.push_str(&format!(
+                ",{},{},{}",
+                self.pto_power[k],
+                self.absorbed_power[k],
+                u8::from(self.held[k])
+            ));
+            for s in self.pto_states.iter().chain(&self.pto_outputs) {
+                line.push_str(&format!(",{}", s[k]));
+            }
+            writeln!(w, "{line}").map_err(io)?;
+        }
+        Ok(())
+    }
+
+    /// Write the CSV to `path`.
+    pub fn write_csv_file(&self, path: &std::path::Path) -> Result<(), TimeError> {
+        let f = std::fs::File::create(path).map_err(|e| TimeError::Io {
+            file: path.display().to_string(),
+            source: e,
+        })?;
+        self.write_csv(std::io::BufWriter::new(f))
+            .map_err(|e| match e {
+                TimeError::Io { source, .. } => TimeError::Io {
+                    file: path.display().to_string(),
+                    source,
+                },
+                other => other,
+            })
+    }
+}
+
+/// Summary statistics of a run over the averaging window `[averaging_start, averaging_end]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Time step [s].
+    pub dt: f64,
+    /// Number of steps.
+    pub steps: usize,
+    /// Simulated duration [s] (`steps · dt`).
+    pub duration: f64,
+    /// Start of the averaging window [s].
+    pub averaging_start: f64,
+    /// End of the averaging window [s].
+    pub averaging_end: f64,
+    /// Mean PTO power (3.29, 3.93–3.94) [W]: exact integral of `−f_PTO · ξ'` over the window
+    /// (integrated with the states), divided by its length.
+    pub mean_pto_power: f64,
+    /// Mean absorbed power (3.28) [W], same quadrature.
+    pub mean_absorbed_power: f64,
+    /// Standard deviation of the instantaneous PTO power over the recorded samples in the
+    /// window [W].
+    pub pto_power_std: f64,
+    /// Largest |ξ| per DOF over the recorded samples in the window [m or rad].
+    pub max_displacement: Vec<f64>,
+    /// Largest |ξ'| per DOF over the recorded samples in the window [m/s or rad/s].
+    pub max_velocity: Vec<f64>,
+    /// Fraction of the window during which the Coulomb stroke was held.
+    pub held_fraction: f64,
+    /// Number of stick–slip events (stops and releases) in the whole run.
+    pub events: usize,
+    /// Frequency-domain power (3.30) / (3.63) of the same components for a linear PTO [W]
+    /// (`None` for a non-linear PTO or calm water).
+    pub frequency_domain_power: Option<f64>,
+}
+
+/// Everything a run returns.
+#[derive(Clone, Debug)]
+pub struct SimulationResult {
+    /// Recorded series.
+    pub series: TimeSeries,
+    /// Summary statistics.
+    pub summary: Summary,
+    /// Warnings of the set-up and the run (with numbers).
+    pub warnings: Vec<Warning>,
+    /// Final PTO internal states.
+    pub final_pto_state: Vec<f64>,
+}

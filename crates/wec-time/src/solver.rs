@@ -1,0 +1,1402 @@
+//! The Cummins integrator (MODEL.md §5–7; chapter (3.43), (3.52), (3.82)–(3.85), (3.92)).
+//!
+//! Equation of motion for the `n` DOFs (3.52):
+//! `(M + A(∞)) ξ'' = f_e(t) − ∫₀^T g(s) ξ'(t − s) ds − K_h ξ + f_PTO`,
+//! with the body at rest before `t = 0`.
+//!
+//! # Time stepping
+//! Fixed step `h` (default 0.1 s), classical **fourth-order Runge–Kutta** on the state
+//! `(ξ, ξ', z_PTO, ζ_radiation, energy integrators)`. Within a step `[t_n, t_n + h]` every
+//! input is a smooth function of `τ = t − t_n`, so RK4 keeps its order; non-smooth PTO
+//! behaviour is confined to events located inside the step (below).
+//!
+//! # Convolution quadrature (order 4)
+//! The memory integral at `t = t_n + τ` is split at `t_n`:
+//! * **history** `H_n(τ) = ∫₀^T g(u + τ) ξ'(t_n − u) du` over the stored grid velocities:
+//!   trapezoidal rule (step `h`, window `T = N h`) **plus the Euler–Maclaurin end correction**
+//!   `(h²/12)[g'(τ) ξ'_n − g(τ) ξ''_n]` at `u = 0`, which makes it fourth order for smooth
+//!   motion (the far end is negligible when `g(T) ≈ 0`). The `ξ''` term, `−(h²/12) g(0) ξ''`
+//!   to this order, is moved to the left-hand side as a mass correction:
+//!   `M_eff = M + A(∞) − (h²/12) g(0)`. `H_n` is computed at `τ = 0, h/2, h` (three dot
+//!   products of length `N + 1` per DOF pair and step) and interpolated quadratically
+//!   for event sub-steps.
+//! * **current step** `∫₀^τ g(s) ξ'(t − s) ds = g(0) (ξ(t) − ξ_n) + g''(0) τ³ ξ'_n / 6 +
+//!   O(τ⁴)` (`g'(0) = 0`): a spring-like term in the current position, exact when the body is
+//!   held still.
+//!
+//! The effective impedance seen by the solver is the reconstruction of
+//! [`crate::memory::MemoryFunctions::impedance`] (same rule), so its diagnostics apply.
+//!
+//! # State-space radiation
+//! Alternatively ([`RadiationMethod::StateSpace`]) the memory force is the output of the
+//! fitted state-space model ([`crate::state_space`]) whose states are integrated with the
+//! rest.
+//!
+//! # Exact stick–slip (Coulomb element of the PTO, (3.92))
+//! Three modes: *free* (no Coulomb element), *slip* in direction `s = ±1` (the Coulomb force
+//! is `−s Φ d`, smooth within the mode) and *stick* (the stroke velocity `dᵀξ'` is held at
+//! exactly zero by the constraint force `λ d`, `λ = −dᵀM_eff⁻¹F / dᵀM_eff⁻¹d`; for one DOF
+//! the body does not move at all and `f_h = −λ` is the hydrodynamic force of (3.92) plus the
+//! smooth PTO force). Events:
+//! * **stop** — in slip, `s dᵀξ'` reaches 0: the stroke velocity is set to exactly 0 and the
+//!   holding force is computed; if `|f_h| ≤ R Φ` the mode becomes stick, otherwise the body
+//!   reverses at once (slip in the direction of `f_h`);
+//! * **release** — in stick, `|f_h| − R Φ` reaches 0: slip in the direction of `f_h`.
+//!
+//! An event is detected at the end of a step (or at its midpoint from the RK4 stages) and
+//! located by the Illinois (modified regula falsi) method on the event function, each trial
+//! re-integrating from the start of the sub-step with one RK4 step of the trial length, to
+//! `10⁻¹⁰ h`. Integration then restarts from the event in the new mode. There is therefore
+//! no chattering (a mode persists until its own event) and no creep while held (the held
+//! coordinate is never integrated). The event search lengthens the step only where an
+//! event occurs. At most 16 events per step are processed (a warning is issued beyond).
+//!
+//! # Bookkeeping
+//! The absorbed power (3.28) `(f_e + f_r − K_h ξ) · ξ'`, the PTO power (3.29)
+//! `−f_PTO · ξ'` and the time held are integrated with the states, so the means over the
+//! averaging window are exact integrals (to the order of the scheme).
+
+use nalgebra::DMatrix;
+
+use wec_hydro::Hydrodynamics;
+
+use crate::error::{positive, TimeError, Warning, WarningKind};
+use crate::excitation::{component_forces, ExcitationSeries, WaveInput};
+use crate::freq::{frequency_domain_power, FrequencyPoint};
+use crate::memory::{MemoryDiagnostics, MemoryFunctions, MemoryOptions};
+use crate::output::{SimulationResult, Summary, TimeSeries};
+use crate::pto::Pto;
+use crate::state_space::{FitOptions, Pole, StateSpaceRadiation};
+
+/// How the radiation memory force is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RadiationMethod {
+    /// Direct convolution over a finite window (fourth-order quadrature, module docs).
+    Convolution,
+    /// Fitted state-space model ([`crate::state_space`]).
+    StateSpace,
+}
+
+/// Choice of the averaging window for the summary statistics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Averaging {
+    /// Start after the ramp and one memory window; the window is then shortened to a whole
+    /// number of periods for a regular wave, or of the repeat period `2π/Δω` for equally
+    /// spaced components (so that (3.63)'s orthogonality holds exactly over the window).
+    Auto,
+    /// From the given time [s] to the end of the run, exactly.
+    From(f64),
+    /// As [`Averaging::Auto`] but starting no earlier than the given time [s] (e.g. after a
+    /// transient): the window is the largest whole number of repeat periods that fits.
+    WholePeriodsAfter(f64),
+}
+
+/// Settings of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationConfig {
+    /// Time step [s] (default 0.1 s, the chapter's).
+    pub dt: f64,
+    /// Duration [s]; rounded to a whole number of steps.
+    pub duration: f64,
+    /// Radiation model.
+    pub radiation: RadiationMethod,
+    /// Convolution window [s]; `None`: the suggested window of the memory functions.
+    pub memory_window: Option<f64>,
+    /// Ramp-in duration [s] of the excitation (`½(1 − cos(πt/T_r))`); `None`: no ramp.
+    pub ramp: Option<f64>,
+    /// Initial positions ξ(0) (length n); `None`: zero.
+    pub initial_position: Option<Vec<f64>>,
+    /// Initial velocities ξ'(0) (length n); `None`: zero.
+    pub initial_velocity: Option<Vec<f64>>,
+    /// Averaging window of the summary.
+    pub averaging: Averaging,
+    /// Record every k-th step (≥ 1).
+    pub record_every: usize,
+    /// Extra mass matrix added to the body (e.g. a submerged body rigidly attached, Ex. 3.2).
+    pub additional_mass: Option<DMatrix<f64>>,
+    /// Extra restoring matrix (e.g. moorings) [N/m, …].
+    pub additional_stiffness: Option<DMatrix<f64>>,
+    /// Memory-function settings (used when the memory functions are computed here).
+    pub memory: MemoryOptions,
+    /// State-space fit settings.
+    pub state_space: FitOptions,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        SimulationConfig {
+            dt: 0.1,
+            duration: 600.0,
+            radiation: RadiationMethod::Convolution,
+            memory_window: None,
+            ramp: None,
+            initial_position: None,
+            initial_velocity: None,
+            averaging: Averaging::Auto,
+            record_every: 1,
+            additional_mass: None,
+            additional_stiffness: None,
+            memory: MemoryOptions::default(),
+            state_space: FitOptions::default(),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+struct ConvKernel {
+    nw: usize,
+    pairs: Vec<(usize, usize)>,
+    /// Per pair, weights `h w_k g(kh + ch)` for c = 0, ½, 1 interleaved: `[3k + c]`.
+    w: Vec<Vec<f64>>,
+    /// `(h²/12) G'(ch) + (ch)³ G''(0)/6`, row-major n×n, for c = 0, ½, 1.
+    corr: [Vec<f64>; 3],
+    g0: Vec<f64>,
+}
+
+#[derive(Clone, Debug)]
+struct SsKernel {
+    /// (input DOF, output DOF, pole, state offset)
+    blocks: Vec<(usize, usize, Pole, usize)>,
+    order: usize,
+}
+
+#[derive(Clone, Debug)]
+enum Radiation {
+    Convolution(ConvKernel),
+    StateSpace(SsKernel),
+}
+
+/// A prepared simulation: model matrices, radiation kernels and excitation synthesised for
+/// one wave input and time grid. [`Simulation::run`] takes `&self`, so one `Simulation` can
+/// run many PTOs (in parallel) without recomputing anything.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    n: usize,
+    labels: Vec<String>,
+    rotational: Vec<bool>,
+    dt: f64,
+    steps: usize,
+    mass: DMatrix<f64>,
+    stiffness: DMatrix<f64>,
+    hydrostatic: DMatrix<f64>,
+    a_inf: DMatrix<f64>,
+    rad: Radiation,
+    excitation: ExcitationSeries,
+    points: Vec<FrequencyPoint>,
+    avg_start_step: usize,
+    record_every: usize,
+    x0: Vec<f64>,
+    v0: Vec<f64>,
+    warnings: Vec<Warning>,
+    memory_diagnostics: MemoryDiagnostics,
+    window: f64,
+    state_space: Option<StateSpaceRadiation>,
+    omega_max: f64,
+}
+
+fn check_matrix(name: &str, m: &DMatrix<f64>, n: usize) -> Result<(), TimeError> {
+    if m.nrows() != n || m.ncols() != n {
+        return Err(TimeError::Invalid(format!(
+            "{name} is {}×{} for {n} DOFs",
+            m.nrows(),
+            m.ncols()
+        )));
+    }
+    if m.iter().any(|x| !x.is_finite()) {
+        return Err(TimeError::Invalid(format!("{name} has non-finite entries")));
+    }
+    Ok(())
+}
+
+fn check_vec(name: &str, v: &Option<Vec<f64>>, n: usize) -> Result<Vec<f64>, TimeError> {
+    match v {
+        None => Ok(vec![0.0; n]),
+        Some(v) => {
+            if v.len() != n {
+                return Err(TimeError::Invalid(format!(
+                    "{name} has {} entries for {n} DOFs",
+                    v.len()
+                )));
+            }
+            for (i, &x) in v.iter().enumerate() {
+                if !x.is_finite() {
+                    return Err(TimeError::out_of_range(
+                        &format!("{name}[{i}]"),
+                        x,
+                        "a finite number",
+                    ));
+                }
+            }
+            Ok(v.clone())
+        }
+    }
+}
+
+impl Simulation {
+    /// Prepare a run: compute the memory functions of `hydro` (with `config.memory`), then
+    /// as [`Simulation::with_memory`].
+    pub fn new(
+        hydro: &dyn Hydrodynamics,
+        wave: &WaveInput,
+        config: &SimulationConfig,
+    ) -> Result<Self, TimeError> {
+        let memory = MemoryFunctions::compute(hydro, &config.memory)?;
+        Self::with_memory(hydro, &memory, wave, config)
+    }
+
+    /// Prepare a run with precomputed memory functions (reuse them across wave inputs).
+    ///
+    /// Errors: `dt ≤ 0` or not finite; `duration` not positive; a duration shorter than the
+    /// memory window; `dt` too coarse for the shortest wave period present (`ω_max dt > 1`,
+    /// fewer than 2π steps per period — refused; `ω_max dt > 0.5` gives a warning);
+    /// NaN anywhere in the input; mismatched sizes.
+    pub fn with_memory(
+        hydro: &dyn Hydrodynamics,
+        memory: &MemoryFunctions,
+        wave: &WaveInput,
+        config: &SimulationConfig,
+    ) -> Result<Self, TimeError> {
+        let n = hydro.n_dofs();
+        if memory.n() != n {
+            return Err(TimeError::Invalid(format!(
+                "memory functions are for {} DOFs, the model has {n}",
+                memory.n()
+            )));
+        }
+        let dt = positive("dt", config.dt)?;
+        let duration = positive("duration", config.duration)?;
+        if config.record_every == 0 {
+            return Err(TimeError::out_of_range("record_every", 0, "an integer ≥ 1"));
+        }
+        wave.validate()?;
+        let mut warnings: Vec<Warning> = memory.warnings().to_vec();
+        let steps_f = duration / dt;
+        if steps_f > 5.0e8 {
+            return Err(TimeError::out_of_range(
+                "duration / dt",
+                steps_f,
+                "at most 5·10⁸ steps",
+            ));
+        }
+        let steps = steps_f.round().max(1.0) as usize;
+        if (steps as f64 * dt - duration).abs() > 1e-9 * duration {
+            warnings.push(Warning::new(
+                WarningKind::DurationRounded,
+                format!(
+                    "duration {duration} s is not a whole number of steps of {dt} s; running {steps} \
+                     steps ({} s)",
+                    steps as f64 * dt
+                ),
+            ));
+        }
+        let duration = steps as f64 * dt;
+        let omega_max = wave.omega_max();
+        if omega_max * dt > 1.0 {
+            return Err(TimeError::out_of_range(
+                "dt",
+                dt,
+                &format!(
+                    "≤ {:.4} s: the shortest wave period present is {:.3} s (ω = {:.4} rad/s) and \
+                     at least 2π steps per period are needed (ω dt ≤ 1; ω dt ≤ 0.5 recommended)",
+                    1.0 / omega_max,
+                    std::f64::consts::TAU / omega_max,
+                    omega_max
+                ),
+            ));
+        }
+        if omega_max * dt > 0.5 {
+            warnings.push(Warning::new(
+                WarningKind::CoarseStep,
+                format!(
+                    "dt = {dt} s gives only {:.1} steps per shortest wave period ({:.3} s); \
+                     ≥ 12.6 steps (ω dt ≤ 0.5) are recommended for 4th-order accuracy",
+                    std::f64::consts::TAU / (omega_max * dt),
+                    std::f64::consts::TAU / omega_max
+                ),
+            ));
+        }
+        let x0 = check_vec("initial_position", &config.initial_position, n)?;
+        let v0 = check_vec("initial_velocity", &config.initial_velocity, n)?;
+        if let Some(r) = config.ramp {
+            if !(r.is_finite() && r >= 0.0) {
+                return Err(TimeError::out_of_range("ramp", r, "a finite number ≥ 0 s"));
+            }
+        }
+        let mut mass = hydro.mass();
+        check_matrix("mass", &mass, n)?;
+        if let Some(extra) = &config.additional_mass {
+            check_matrix("additional_mass", extra, n)?;
+            mass += extra;
+        }
+        let hydrostatic = hydro.hydrostatic_stiffness();
+        check_matrix("hydrostatic stiffness", &hydrostatic, n)?;
+        let mut stiffness = hydrostatic.clone();
+        if let Some(extra) = &config.additional_stiffness {
+            check_matrix("additional_stiffness", extra, n)?;
+            stiffness += extra;
+        }
+        let a_inf = memory.added_mass_infinite().clone();
+        let diag = memory.diagnostics().clone();
+
+        // Radiation kernel.
+        let suggested = diag.suggested_window;
+        let window = match config.memory_window {
+            Some(w) => {
+                positive("memory window", w)?;
+                if w < suggested {
+                    warnings.push(Warning::new(
+                        WarningKind::WindowShort,
+                        format!(
+                            "memory window {w} s is shorter than the suggested {suggested} s (the \
+                             memory function decays in {:.1} s); truncating there changes B(ω) and \
+                             ω(A − A(∞)) by up to ∫_T^∞|g| — see the reconstruction diagnostics",
+                            diag.decay_time
+                        ),
+                    ));
+                }
+                w
+            }
+            None => suggested,
+        };
+        let (rad, state_space) = match config.radiation {
+            RadiationMethod::Convolution => {
+                if duration < window {
+                    return Err(TimeError::out_of_range(
+                        "duration",
+                        duration,
+                        &format!("≥ the memory window {window} s"),
+                    ));
+                }
+                let nw = ((window / dt).round() as usize).max(1);
+                let mut s = Vec::with_capacity(3 * (nw + 1));
+                for k in 0..=nw {
+                    for c in [0.0, 0.5, 1.0] {
+                        s.push((k as f64 + c) * dt);
+                    }
+                }
+                let g = memory.eval(&s);
+                let pairs = memory.active_pairs().to_vec();
+                let w: Vec<Vec<f64>> = pairs
+                    .iter()
+                    .map(|&(i, j)| {
+                        (0..3 * (nw + 1))
+                            .map(|q| {
+                                let k = q / 3;
+                                let tw = if k == 0 || k == nw { 0.5 } else { 1.0 };
+                                dt * tw * g[q][(i, j)]
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let gd = memory.eval_derivative(&[0.0, 0.5 * dt, dt]);
+                let g2 = memory.second_derivative_at_zero();
+                let mut corr: [Vec<f64>; 3] =
+                    [vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]];
+                for (c, cc) in corr.iter_mut().enumerate() {
+                    let tau = 0.5 * c as f64 * dt;
+                    for i in 0..n {
+                        for j in 0..n {
+                            cc[i * n + j] =
+                                dt * dt / 12.0 * gd[c][(i, j)] + tau * tau * tau / 6.0 * g2[(i, j)];
+                        }
+                    }
+                }
+                let g0m = &g[0];
+                let g0 = (0..n * n).map(|q| g0m[(q / n, q % n)]).collect();
+                (
+                    Radiation::Convolution(ConvKernel {
+                        nw,
+                        pairs,
+                        w,
+                        corr,
+                        g0,
+                    }),
+                    None,
+                )
+            }
+            RadiationMethod::StateSpace => {
+                let ss = StateSpaceRadiation::fit(memory, &config.state_space)?;
+                warnings.extend(ss.warnings.iter().cloned());
+                if !ss.stable {
+                    return Err(TimeError::Fit(
+                        "the fitted model has an unstable pole".into(),
+                    ));
+                }
+                if ss.max_pole * dt > 2.5 {
+                    return Err(TimeError::out_of_range(
+                        "dt",
+                        dt,
+                        &format!(
+                            "≤ {:.4} s for the state-space radiation model (fastest pole |p| = {:.3} \
+                             1/s; RK4 needs |p| dt < 2.78)",
+                            2.5 / ss.max_pole,
+                            ss.max_pole
+                        ),
+                    ));
+                }
+                let mut blocks = Vec::new();
+                let mut off = 0;
+                for (input, output, pole) in ss.blocks() {
+                    let o = match pole {
+                        Pole::Real { .. } => 1,
+                        Pole::Pair { .. } => 2,
+                    };
+                    blocks.push((input, output, pole, off));
+                    off += o;
+                }
+                (
+                    Radiation::StateSpace(SsKernel { blocks, order: off }),
+                    Some(ss),
+                )
+            }
+        };
+
+        // Excitation.
+        let forces = component_forces(hydro, wave);
+        for (i, f) in forces.iter().enumerate() {
+            if f.len() != n || f.iter().any(|x| !(x.re.is_finite() && x.im.is_finite())) {
+                return Err(TimeError::Invalid(format!(
+                    "excitation of component {i} is not a finite vector of length {n}"
+                )));
+            }
+        }
+        let omegas = wave.components().map_or(Vec::new(), |c| c.omega.clone());
+        let excitation = ExcitationSeries::new(n, &forces, &omegas, dt, steps, config.ramp);
+        let points: Vec<FrequencyPoint> = omegas
+            .iter()
+            .zip(&forces)
+            .map(|(&w, f)| FrequencyPoint::new(hydro, w, f.clone()))
+            .collect();
+
+        // Averaging window.
+        let avg_start = match config.averaging {
+            Averaging::From(t0) => {
+                if !(t0.is_finite() && t0 >= 0.0 && t0 < duration) {
+                    return Err(TimeError::out_of_range(
+                        "averaging start",
+                        t0,
+                        &format!("0 ≤ t < duration = {duration} s"),
+                    ));
+                }
+                t0
+            }
+            Averaging::Auto | Averaging::WholePeriodsAfter(_) => {
+                let t_min = match config.averaging {
+                    Averaging::WholePeriodsAfter(t0) => {
+                        if !(t0.is_finite() && t0 >= 0.0 && t0 < duration) {
+                            return Err(TimeError::out_of_range(
+                                "averaging start",
+                                t0,
+                                &format!("0 ≤ t < duration = {duration} s"),
+                            ));
+                        }
+                        t0
+                    }
+                    _ => (config.ramp.unwrap_or(0.0) + window).min(0.5 * duration),
+                };
+                let repeat = if omegas.len() == 1 {
+                    Some(std::f64::consts::TAU / omegas[0])
+                } else if omegas.len() > 1 {
+                    let d0 = omegas[1] - omegas[0];
+                    let equal = d0 > 0.0
+                        && omegas
+                            .windows(2)
+                            .all(|w| ((w[1] - w[0]) - d0).abs() <= 1e-9 * d0.abs().max(1e-300));
+                    if equal {
+                        Some(std::f64::consts::TAU / d0)
+                    } else {
+                        None
+                    }
+                } else {
+                    None
+                };
+                match repeat {
+                    Some(tp) => {
+                        let k = ((duration - t_min) / tp).floor();
+                        if k >= 1.0 {
+                            duration - k * tp
+                        } else {
+                            if omegas.len() > 1 {
+                                warnings.push(Warning::new(
+                                    WarningKind::AveragingWindow,
+                                    format!(
+                                        "the averaging window {:.1} s is shorter than the repeat \
+                                         period 2π/Δω = {tp:.1} s of the components: means carry a \
+                                         sampling error (run longer for an exact comparison with \
+                                         (3.63))",
+                                        duration - t_min
+                                    ),
+                                ));
+                            }
+                            t_min
+                        }
+                    }
+                    None => t_min,
+                }
+            }
+        };
+        let avg_start_step = ((avg_start / dt).round() as usize).min(steps - 1);
+
+        let labels = hydro.dof_labels();
+        let rotational = hydro.dofs().iter().map(|d| d.mode.is_rotation()).collect();
+        Ok(Simulation {
+            n,
+            labels,
+            rotational,
+            dt,
+            steps,
+            mass,
+            stiffness,
+            hydrostatic,
+            a_inf,
+            rad,
+            excitation,
+            points,
+            avg_start_step,
+            record_every: config.record_every,
+            x0,
+            v0,
+            warnings,
+            memory_diagnostics: diag,
+            window,
+            state_space,
+            omega_max,
+        })
+    }
+
+    /// Warnings of the set-up.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Number of steps.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Time step [s].
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Convolution window [s] (the suggested one when not set).
+    pub fn memory_window(&self) -> f64 {
+        self.window
+    }
+
+    /// Diagnostics of the memory functions used.
+    pub fn memory_diagnostics(&self) -> &MemoryDiagnostics {
+        &self.memory_diagnostics
+    }
+
+    /// The state-space fit, when that radiation method was chosen.
+    pub fn state_space(&self) -> Option<&StateSpaceRadiation> {
+        self.state_space.as_ref()
+    }
+
+    /// Highest wave frequency present [rad/s].
+    pub fn omega_max(&self) -> f64 {
+        self.omega_max
+    }
+
+    /// Start of the averaging window [s].
+    pub fn averaging_start(&self) -> f64 {
+        self.avg_start_step as f64 * self.dt
+    }
+
+    /// Frequency-domain power (3.30)/(3.63) of the wave components for the linear PTO
+    /// `(c, k)` with this run's mass and stiffness [W].
+    pub fn frequency_domain_power(
+        &self,
+        c: &DMatrix<f64>,
+        k: &DMatrix<f64>,
+    ) -> Result<f64, TimeError> {
+        check_matrix("PTO damping", c, self.n)?;
+        check_matrix("PTO stiffness", k, self.n)?;
+        frequency_domain_power(&self.points, &self.mass, &self.stiffness, c, k)
+    }
+
+    /// Run with the PTO `pto`.
+    pub fn run(&self, pto: &dyn Pto) -> Result<SimulationResult, TimeError> {
+        let mut r = Runner::new(self, pto)?;
+        r.run()
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Contact {
+    Free,
+    Slip(f64),
+    Stick,
+}
+
+struct Coul {
+    d: Vec<f64>,
+    r: f64,
+    md: Vec<f64>,
+    dmd: f64,
+}
+
+const MAX_EVENTS: usize = 16;
+
+struct Runner<'a> {
+    sim: &'a Simulation,
+    pto: &'a dyn Pto,
+    n: usize,
+    m: usize,
+    len: usize,
+    minv: Vec<f64>,
+    kh: Vec<f64>,
+    khyd: Vec<f64>,
+    ainf: Vec<f64>,
+    mcorr: Vec<f64>,
+    coul: Option<Coul>,
+    hist: Vec<Vec<f64>>,
+    hpos: usize,
+    htab: [Vec<f64>; 3],
+    x_n: Vec<f64>,
+    step: usize,
+    fe: Vec<f64>,
+    mem: Vec<f64>,
+    fs: Vec<f64>,
+    f: Vec<f64>,
+    a: Vec<f64>,
+    fc: Vec<f64>,
+    // Results of the last derivative evaluation.
+    lambda: f64,
+    phi: f64,
+    p_abs: f64,
+    p_pto: f64,
+    k: [Vec<f64>; 4],
+    yt: Vec<f64>,
+    bufs: [Vec<f64>; 4],
+    events: usize,
+    event_warned: bool,
+    warnings: Vec<Warning>,
+}
+
+impl<'a> Runner<'a> {
+    fn new(sim: &'a Simulation, pto: &'a dyn Pto) -> Result<Self, TimeError> {
+        let n = sim.n;
+        if pto.n_dofs() != n {
+            return Err(TimeError::Invalid(format!(
+                "the PTO is for {} DOFs, the model has {n}",
+                pto.n_dofs()
+            )));
+        }
+        let m = pto.n_states();
+        let z0 = pto.initial_state();
+        if z0.len() != m {
+            return Err(TimeError::Invalid(format!(
+                "the PTO declares {m} states but its initial state has {}",
+                z0.len()
+            )));
+        }
+        let r = match &sim.rad {
+            Radiation::Convolution(_) => 0,
+            Radiation::StateSpace(s) => s.order,
+        };
+        let len = 2 * n + m + r + 3;
+        let mut meff = &sim.mass + &sim.a_inf;
+        if let Some(extra) = pto.added_mass() {
+            check_matrix("PTO added mass", &extra, n)?;
+            meff += extra;
+        }
+        let mut mcorr = vec![0.0; n * n];
+        if let Radiation::Convolution(c) = &sim.rad {
+            for q in 0..n * n {
+                mcorr[q] = sim.dt * sim.dt / 12.0 * c.g0[q];
+                meff[(q / n, q % n)] -= mcorr[q];
+            }
+        }
+        let inv = meff
+            .clone()
+            .try_inverse()
+            .ok_or_else(|| TimeError::Invalid("the mass matrix M + A(∞) is singular".into()))?;
+        if inv.iter().any(|x| !x.is_finite()) {
+            return Err(TimeError::Invalid(
+                "the mass matrix M + A(∞) is singular".into(),
+            ));
+        }
+        let flat = |m: &DMatrix<f64>| (0..n * n).map(|q| m[(q / n, q % n)]).collect::<Vec<_>>();
+        let minv = flat(&inv);
+        let coul = match pto.coulomb() {
+            None => None,
+            Some(e) => {
+                e.validate(n)?;
+                let md: Vec<f64> = (0..n)
+                    .map(|i| (0..n).map(|j| minv[i * n + j] * e.direction[j]).sum())
+                    .collect();
+                let dmd: f64 = (0..n).map(|i| e.direction[i] * md[i]).sum();
+                if dmd.is_nan() || dmd <= 0.0 {
+                    return Err(TimeError::Invalid(
+                        "the Coulomb direction has no positive effective inertia".into(),
+                    ));
+                }
+                Some(Coul {
+                    d: e.direction,
+                    r: e.release_factor,
+                    md,
+                    dmd,
+                })
+            }
+        };
+        let nw = match &sim.rad {
+            Radiation::Convolution(c) => c.nw,
+            Radiation::StateSpace(_) => 0,
+        };
+        let mut warnings = Vec::new();
+        if let Some((_, kp)) = pto.linear_coefficients() {
+            // Highest undamped natural frequency with the PTO spring, vs dt.
+            let kt = &sim.stiffness + &kp;
+            let a = &inv * kt;
+            let wmax = a
+                .complex_eigenvalues()
+                .iter()
+                .map(|z| z.norm().sqrt())
+                .fold(0.0, f64::max);
+            if wmax * sim.dt > 0.5 {
+                warnings.push(Warning::new(
+                    WarningKind::CoarseStep,
+                    format!(
+                        "dt = {} s gives only {:.1} steps per natural period ({:.3} s) of the body \
+                         with its PTO spring",
+                        sim.dt,
+                        std::f64::consts::TAU / (wmax * sim.dt),
+                        std::f64::consts::TAU / wmax
+                    ),
+                ));
+            }
+        }
+        Ok(Runner {
+            sim,
+            pto,
+            n,
+            m,
+            len,
+            minv,
+            kh: flat(&sim.stiffness),
+            khyd: flat(&sim.hydrostatic),
+            ainf: flat(&sim.a_inf),
+            mcorr,
+            coul,
+            hist: vec![vec![0.0; 2 * (nw + 1)]; n],
+            hpos: 0,
+            htab: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+            x_n: vec![0.0; n],
+            step: 0,
+            fe: vec![0.0; n],
+            mem: vec![0.0; n],
+            fs: vec![0.0; n],
+            f: vec![0.0; n],
+            a: vec![0.0; n],
+            fc: vec![0.0; n],
+            lambda: 0.0,
+            phi: 0.0,
+            p_abs: 0.0,
+            p_pto: 0.0,
+            k: [
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+            ],
+            yt: vec![0.0; len],
+            bufs: [
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+            ],
+            events: 0,
+            event_warned: false,
+            warnings,
+        })
+    }
+
+    /// Push ξ'_n into the history and compute H_n at τ = 0, h/2, h.
+    fn begin_step(&mut self, y: &[f64]) {
+        let n = self.n;
+        self.x_n.copy_from_slice(&y[..n]);
+        let Radiation::Convolution(c) = &self.sim.rad else {
+            return;
+        };
+        let len = c.nw + 1;
+        // Double-length ring buffer: the window is always hist[pos .. pos + len].
+        self.hpos = if self.hpos == 0 {
+            len - 1
+        } else {
+            self.hpos - 1
+        };
+        for j in 0..n {
+            let v = y[n + j];
+            self.hist[j][self.hpos] = v;
+            self.hist[j][self.hpos + len] = v;
+        }
+        for t in self.htab.iter_mut() {
+            t.iter_mut().for_each(|x| *x = 0.0);
+        }
+        for (p, &(i, j)) in c.pairs.iter().enumerate() {
+            let w = &c.w[p];
+            let hj = &self.hist[j][self.hpos..self.hpos + len];
+            let (a0, a1, a2) = dot3(w, hj);
+            self.htab[0][i] += a0;
+            self.htab[1][i] += a1;
+            self.htab[2][i] += a2;
+            if i != j {
+                let hi = &self.hist[i][self.hpos..self.hpos + len];
+                let (b0, b1, b2) = dot3(w, hi);
+                self.htab[0][j] += b0;
+                self.htab[1][j] += b1;
+                self.htab[2][j] += b2;
+            }
+        }
+        for (cc, tab) in c.corr.iter().zip(self.htab.iter_mut()) {
+            for i in 0..n {
+                let mut s = 0.0;
+                for j in 0..n {
+                    s += cc[i * n + j] * y[n + j];
+                }
+                tab[i] += s;
+            }
+        }
+    }
+
+    /// Right-hand side at `t_n + tau`; also sets the auxiliary quantities.
+    fn deriv(&mut self, tau: f64, y: &[f64], mode: Contact, dy: &mut [f64]) {
+        let n = self.n;
+        let m = self.m;
+        let sim = self.sim;
+        let h = sim.dt;
+        let t = self.step as f64 * h + tau;
+        let x = &y[..n];
+        let v = &y[n..2 * n];
+        let z = &y[2 * n..2 * n + m];
+        sim.excitation.at(self.step, tau, &mut self.fe);
+        match &sim.rad {
+            Radiation::Convolution(c) => {
+                let th = tau / h;
+                let l0 = 2.0 * (th - 0.5) * (th - 1.0);
+                let lh = -4.0 * th * (th - 1.0);
+                let l1 = 2.0 * th * (th - 0.5);
+                for i in 0..n {
+                    let mut s = l0 * self.htab[0][i] + lh * self.htab[1][i] + l1 * self.htab[2][i];
+                    for j in 0..n {
+                        s += c.g0[i * n + j] * (x[j] - self.x_n[j]);
+                    }
+                    self.mem[i] = s;
+                }
+            }
+            Radiation::StateSpace(s) => {
+                self.mem.iter_mut().for_each(|q| *q = 0.0);
+                let zeta = &y[2 * n + m..];
+                for &(_, out, pole, off) in &s.blocks {
+                    self.mem[out] += match pole {
+                        Pole::Real { r, .. } => r * zeta[off],
+                        Pole::Pair { cr, ci, .. } => cr * zeta[off] + ci * zeta[off + 1],
+                    };
+                }
+            }
+        }
+        self.pto.smooth_force(t, x, v, z, &mut self.fs);
+        for i in 0..n {
+            let mut s = self.fe[i] - self.mem[i] + self.fs[i];
+            for j in 0..n {
+                s -= self.kh[i * n + j] * x[j];
+            }
+            self.f[i] = s;
+        }
+        self.fc.iter_mut().for_each(|q| *q = 0.0);
+        let mut stick_one = false;
+        if let Some(c) = &self.coul {
+            self.phi = self.pto.coulomb_level(t, z).max(0.0);
+            match mode {
+                Contact::Free => {}
+                Contact::Slip(s) => {
+                    for i in 0..n {
+                        self.fc[i] = -s * self.phi * c.d[i];
+                        self.f[i] += self.fc[i];
+                    }
+                }
+                Contact::Stick => {
+                    if n == 1 {
+                        self.lambda = -self.f[0] / c.d[0];
+                        stick_one = true;
+                    } else {
+                        let mut dmf = 0.0;
+                        for i in 0..n {
+                            let mut s = 0.0;
+                            for j in 0..n {
+                                s += self.minv[i * n + j] * self.f[j];
+                            }
+                            dmf += c.d[i] * s;
+                        }
+                        self.lambda = -dmf / c.dmd;
+                    }
+                    for i in 0..n {
+                        self.fc[i] = self.lambda * c.d[i];
+                        self.f[i] += self.fc[i];
+                    }
+                }
+            }
+        }
+        if stick_one {
+            self.a[0] = 0.0;
+        } else {
+            for i in 0..n {
+                let mut s = 0.0;
+                for j in 0..n {
+                    s += self.minv[i * n + j] * self.f[j];
+                }
+                self.a[i] = s;
+            }
+        }
+        dy[..n].copy_from_slice(v);
+        dy[n..2 * n].copy_from_slice(&self.a);
+        self.pto
+            .state_derivative(t, x, v, z, &mut dy[2 * n..2 * n + m]);
+        if let Radiation::StateSpace(s) = &sim.rad {
+            let zeta = &y[2 * n + m..2 * n + m + s.order];
+            let dz = &mut dy[2 * n + m..2 * n + m + s.order];
+            for &(input, _, pole, off) in &s.blocks {
+                let u = v[input];
+                match pole {
+                    Pole::Real { p, .. } => dz[off] = p * zeta[off] + u,
+                    Pole::Pair { alpha, beta, .. } => {
+                        dz[off] = alpha * zeta[off] + beta * zeta[off + 1] + 2.0 * u;
+                        dz[off + 1] = -beta * zeta[off] + alpha * zeta[off + 1];
+                    }
+                }
+            }
+        }
+        // Memory force including the mass correction, and powers.
+        let mut p_pto = 0.0;
+        let mut p_abs = 0.0;
+        for i in 0..n {
+            let mut mc = 0.0;
+            let mut ia = 0.0;
+            let mut kx = 0.0;
+            for j in 0..n {
+                mc += self.mcorr[i * n + j] * self.a[j];
+                ia += self.ainf[i * n + j] * self.a[j];
+                kx += self.khyd[i * n + j] * x[j];
+            }
+            self.mem[i] -= mc;
+            p_pto -= (self.fs[i] + self.fc[i]) * v[i];
+            p_abs += (self.fe[i] - self.mem[i] - ia - kx) * v[i];
+        }
+        self.p_pto = p_pto;
+        self.p_abs = p_abs;
+        let l = self.len;
+        dy[l - 3] = p_abs;
+        dy[l - 2] = p_pto;
+        dy[l - 1] = if mode == Contact::Stick { 1.0 } else { 0.0 };
+    }
+
+    /// One RK4 step of length `sigma` from `(tau, y0)` into `out`; `k1_ready` when `self.k[0]`
+    /// already holds the derivative at `(tau, y0)`. Returns the minimum over the midpoint
+    /// stages of the event function of `mode` (for detection).
+    fn rk4(
+        &mut self,
+        tau: f64,
+        sigma: f64,
+        y0: &[f64],
+        mode: Contact,
+        k1_ready: bool,
+        out: &mut [f64],
+    ) -> f64 {
+        let mut k = std::mem::take(&mut self.k);
+        let mut yt = std::mem::take(&mut self.yt);
+        let mut mid_event = f64::INFINITY;
+        if !k1_ready {
+            self.deriv(tau, y0, mode, &mut k[0]);
+        }
+        let hs = 0.5 * sigma;
+        for q in 0..self.len {
+            yt[q] = y0[q] + hs * k[0][q];
+        }
+        self.deriv(tau + hs, &yt, mode, &mut k[1]);
+        mid_event = mid_event.min(self.event_value(&yt, mode));
+        for q in 0..self.len {
+            yt[q] = y0[q] + hs * k[1][q];
+        }
+        self.deriv(tau + hs, &yt, mode, &mut k[2]);
+        mid_event = mid_event.min(self.event_value(&yt, mode));
+        for q in 0..self.len {
+            yt[q] = y0[q] + sigma * k[2][q];
+        }
+        self.deriv(tau + sigma, &yt, mode, &mut k[3]);
+        let s6 = sigma / 6.0;
+        for q in 0..self.len {
+            out[q] = y0[q] + s6 * (k[0][q] + 2.0 * (k[1][q] + k[2][q]) + k[3][q]);
+        }
+        self.k = k;
+        self.yt = yt;
+        mid_event
+    }
+
+    /// Event function of `mode` at the state `y` (positive: no event). For stick it uses the
+    /// holding force of the last derivative evaluation (which must be at `y`).
+    fn event_value(&self, y: &[f64], mode: Contact) -> f64 {
+        match (mode, &self.coul) {
+            (Contact::Slip(s), Some(c)) => {
+                s * (0..self.n).map(|i| c.d[i] * y[self.n + i]).sum::<f64>()
+            }
+            (Contact::Stick, Some(c)) => c.r * self.phi - self.lambda.abs(),
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// Event function at the end state `y` of a trial (evaluates the holding force for stick).
+    fn event_at(&mut self, tau: f64, y: &[f64], mode: Contact) -> f64 {
+        if mode == Contact::Stick {
+            let mut d = std::mem::take(&mut self.k[3]);
+            self.deriv(tau, y, mode, &mut d);
+            self.k[3] = d;
+        }
+        self.event_value(y, mode)
+    }
+
+    /// Set the stroke velocity to exactly zero (M_eff-orthogonal projection for n > 1).
+    fn zero_stroke(&self, y: &mut [f64]) {
+        let n = self.n;
+        let c = self.coul.as_ref().expect("Coulomb element");
+        if n == 1 {
+            y[1] = 0.0;
+        } else {
+            let u: f64 = (0..n).map(|i| c.d[i] * y[n + i]).sum();
+            let f = u / c.dmd;
+            for i in 0..n {
+                y[n + i] -= f * c.md[i];
+            }
+        }
+    }
+
+    /// Mode after the stroke has stopped (or at t = 0 with zero stroke velocity).
+    fn mode_after_stop(&mut self, tau: f64, y: &[f64]) -> Contact {
+        let mut d = std::mem::take(&mut self.k[3]);
+        self.deriv(tau, y, Contact::Stick, &mut d);
+        self.k[3] = d;
+        let c = self.coul.as_ref().expect("Coulomb element");
+        if self.lambda.abs() <= c.r * self.phi {
+            Contact::Stick
+        } else {
+            Contact::Slip(if self.lambda < 0.0 { 1.0 } else { -1.0 })
+        }
+    }
+
+    /// Advance from t_n to t_n + h (k[0] holds the derivative at the start).
+    fn advance(&mut self, y: &mut [f64], mode: &mut Contact) {
+        let h = self.sim.dt;
+        let mut tau = 0.0;
+        let mut first = true;
+        let mut bufs = std::mem::take(&mut self.bufs);
+        let [ystart, yend, ytry, yhi] = &mut bufs;
+        ystart.copy_from_slice(y);
+        let mut n_events = 0;
+        loop {
+            let sigma = h - tau;
+            if sigma <= 1e-12 * h {
+                break;
+            }
+            let mid = self.rk4(tau, sigma, ystart, *mode, first, yend);
+            first = false;
+            if *mode == Contact::Free || n_events >= MAX_EVENTS {
+                if n_events >= MAX_EVENTS && !self.event_warned {
+                    self.event_warned = true;
+                    self.warnings.push(Warning::new(
+                        WarningKind::EventLimit,
+                        format!(
+                            "more than {MAX_EVENTS} stick–slip events in the step at t = {:.3} s; \
+                             the rest of the step was integrated without event detection",
+                            self.step as f64 * h
+                        ),
+                    ));
+                }
+                ystart.copy_from_slice(yend);
+                break;
+            }
+            // Detection at the end, or at the midpoint when the stages show an event.
+            let f_end = self.event_at(tau + sigma, yend, *mode);
+            let mut hi = None;
+            if f_end <= 0.0 {
+                hi = Some((1.0, f_end));
+            } else if mid <= 0.0 {
+                // k[0] still holds the derivative at (τ, y_start).
+                self.rk4(tau, 0.5 * sigma, ystart, *mode, true, ytry);
+                let f_mid = self.event_at(tau + 0.5 * sigma, ytry, *mode);
+                if f_mid <= 0.0 {
+                    hi = Some((0.5, f_mid));
+                }
+            }
+            let Some((mut th_hi, mut f_hi)) = hi else {
+                ystart.copy_from_slice(yend);
+                break;
+            };
+            // Locate with the Illinois method on θ ∈ [0, θ_hi]; every trial re-integrates
+            // from (τ, y_start), whose derivative stays in k[0].
+            let mut th_lo = 0.0;
+            let mut f_lo = self.event_at(tau, ystart, *mode);
+            let tol = 1e-10 * h / sigma;
+            let mut side = 0i32;
+            if th_hi == 1.0 {
+                yhi.copy_from_slice(yend);
+            } else {
+                yhi.copy_from_slice(ytry);
+            }
+            for _ in 0..80 {
+                if th_hi - th_lo <= tol {
+                    break;
+                }
+                let mut th = if f_lo > 0.0 && f_hi < 0.0 {
+                    (th_lo * f_hi - th_hi * f_lo) / (f_hi - f_lo)
+                } else {
+                    0.5 * (th_lo + th_hi)
+                };
+                if !(th > th_lo && th < th_hi) {
+                    th = 0.5 * (th_lo + th_hi);
+                }
+                self.rk4(tau, th * sigma, ystart, *mode, true, ytry);
+                let f = self.event_at(tau + th * sigma, ytry, *mode);
+                if f > 0.0 {
+                    th_lo = th;
+                    f_lo = f;
+                    if side == 1 {
+                        f_hi *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    th_hi = th;
+                    f_hi = f;
+                    yhi.copy_from_slice(ytry);
+                    if side == -1 {
+                        f_lo *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+            n_events += 1;
+            self.events += 1;
+            tau += th_hi * sigma;
+            ystart.copy_from_slice(yhi);
+            match *mode {
+                Contact::Slip(_) => {
+                    self.zero_stroke(ystart);
+                    *mode = self.mode_after_stop(tau, ystart);
+                }
+                Contact::Stick => {
+                    self.event_at(tau, ystart, Contact::Stick);
+                    *mode = Contact::Slip(if self.lambda < 0.0 { 1.0 } else { -1.0 });
+                }
+                Contact::Free => unreachable!("no events without a Coulomb element"),
+            }
+        }
+        if *mode == Contact::Stick {
+            self.zero_stroke(ystart);
+        }
+        y.copy_from_slice(ystart);
+        self.bufs = bufs;
+    }
+
+    fn run(&mut self) -> Result<SimulationResult, TimeError> {
+        let sim = self.sim;
+        let n = self.n;
+        let m = self.m;
+        let h = sim.dt;
+        let mut y = vec![0.0; self.len];
+        y[..n].copy_from_slice(&sim.x0);
+        y[n..2 * n].copy_from_slice(&sim.v0);
+        let z0 = self.pto.initial_state();
+        y[2 * n..2 * n + m].copy_from_slice(&z0);
+        for (i, &q) in z0.iter().enumerate() {
+            if !q.is_finite() {
+                return Err(TimeError::out_of_range(
+                    &format!("PTO initial state {i}"),
+                    q,
+                    "a finite number",
+                ));
+            }
+        }
+        self.pto
+            .check_state(0.0, &z0)
+            .map_err(|message| TimeError::PtoState { t: 0.0, message })?;
+
+        // Recording.
+        let nrec = sim.steps / sim.record_every + 2;
+        let mut ts = TimeSeries {
+            dof_labels: sim.labels.clone(),
+            rotational: sim.rotational.clone(),
+            pto_state_names: self.pto.state_names(),
+            pto_output_names: self.pto.output_names(),
+            ..Default::default()
+        };
+        let nout = ts.pto_output_names.len();
+        if ts.pto_state_names.len() != m {
+            return Err(TimeError::Invalid(format!(
+                "the PTO names {} states but declares {m}",
+                ts.pto_state_names.len()
+            )));
+        }
+        for s in [
+            &mut ts.position,
+            &mut ts.velocity,
+            &mut ts.acceleration,
+            &mut ts.excitation,
+            &mut ts.radiation_memory,
+            &mut ts.pto_force,
+        ] {
+            *s = vec![Vec::with_capacity(nrec); n];
+        }
+        ts.pto_states = vec![Vec::with_capacity(nrec); m];
+        ts.pto_outputs = vec![Vec::with_capacity(nrec); nout];
+        let mut outbuf = vec![0.0; nout];
+
+        // Initial mode.
+        self.step = 0;
+        self.begin_step(&y);
+        let mut mode = match &self.coul {
+            None => Contact::Free,
+            Some(c) => {
+                let u: f64 = (0..n).map(|i| c.d[i] * y[n + i]).sum();
+                if u != 0.0 {
+                    Contact::Slip(u.signum())
+                } else {
+                    self.mode_after_stop(0.0, &y)
+                }
+            }
+        };
+        let l = self.len;
+        let mut acc_start = [0.0; 3];
+        let mut stats = (0.0f64, 0.0f64, 0usize);
+        let mut max_x = vec![0.0f64; n];
+        let mut max_v = vec![0.0f64; n];
+        for step in 0..=sim.steps {
+            self.step = step;
+            if step > 0 {
+                self.begin_step(&y);
+            }
+            let mut k0 = std::mem::take(&mut self.k[0]);
+            self.deriv(0.0, &y, mode, &mut k0);
+            self.k[0] = k0;
+            if step == sim.avg_start_step {
+                acc_start.copy_from_slice(&y[l - 3..]);
+            }
+            let t = step as f64 * h;
+            if step >= sim.avg_start_step {
+                stats.0 += self.p_pto;
+                stats.1 += self.p_pto * self.p_pto;
+                stats.2 += 1;
+                for i in 0..n {
+                    max_x[i] = max_x[i].max(y[i].abs());
+                    max_v[i] = max_v[i].max(y[n + i].abs());
+                }
+            }
+            if step % sim.record_every == 0 || step == sim.steps {
+                ts.time.push(t);
+                for i in 0..n {
+                    ts.position[i].push(y[i]);
+                    ts.velocity[i].push(y[n + i]);
+                    ts.acceleration[i].push(self.a[i]);
+                    ts.excitation[i].push(self.fe[i]);
+                    ts.radiation_memory[i].push(self.mem[i]);
+                    ts.pto_force[i].push(self.fs[i] + self.fc[i]);
+                }
+                ts.pto_power.push(self.p_pto);
+                ts.absorbed_power.push(self.p_abs);
+                ts.held.push(mode == Contact::Stick);
+                for (q, s) in ts.pto_states.iter_mut().enumerate() {
+                    s.push(y[2 * n + q]);
+                }
+                if nout > 0 {
+                    self.pto
+                        .outputs(t, &y[..n], &y[n..2 * n], &y[2 * n..2 * n + m], &mut outbuf);
+                    for (q, s) in ts.pto_outputs.iter_mut().enumerate() {
+                        s.push(outbuf[q]);
+                    }
+                }
+            }
+            if step == sim.steps {
+                break;
+            }
+            self.advance(&mut y, &mut mode);
+            let t1 = (step + 1) as f64 * h;
+            if let Some(q) = y.iter().position(|x| !x.is_finite()) {
+                let what = if q < n {
+                    format!("position of {}", sim.labels[q])
+                } else if q < 2 * n {
+                    format!("velocity of {}", sim.labels[q - n])
+                } else if q < 2 * n + m {
+                    format!("PTO state {}", ts.pto_state_names[q - 2 * n])
+                } else {
+                    "a radiation or energy state".to_string()
+                };
+                return Err(TimeError::NonFinite { t: t1, what });
+            }
+            self.pto
+                .check_state(t1, &y[2 * n..2 * n + m])
+                .map_err(|message| TimeError::PtoState { t: t1, message })?;
+        }
+        let t0 = sim.avg_start_step as f64 * h;
+        let t_end = sim.steps as f64 * h;
+        let span = t_end - t0;
+        let mean_abs = (y[l - 3] - acc_start[0]) / span;
+        let mean_pto = (y[l - 2] - acc_start[1]) / span;
+        let held = (y[l - 1] - acc_start[2]) / span;
+        let cnt = stats.2.max(1) as f64;
+        let mean_s = stats.0 / cnt;
+        let var = (stats.1 / cnt - mean_s * mean_s).max(0.0);
+        let fd = match self.pto.linear_coefficients() {
+            Some((c, k)) if !sim.points.is_empty() => Some(sim.frequency_domain_power(&c, &k)?),
+            _ => None,
+        };
+        let mut warnings = sim.warnings.clone();
+        warnings.append(&mut self.warnings);
+        Ok(SimulationResult {
+            series: ts,
+            summary: Summary {
+                dt: h,
+                steps: sim.steps,
+                duration: t_end,
+                averaging_start: t0,
+                averaging_end: t_end,
+                mean_pto_power: mean_pto,
+                mean_absorbed_power: mean_abs,
+                pto_power_std: var.sqrt(),
+                max_displacement: max_x,
+                max_velocity: max_v,
+                held_fraction: held,
+                events: self.events,
+                frequency_domain_power: fd,
+            },
+            warnings,
+            final_pto_state: y[2 * n..2 * n + m].to_vec(),
+        })
+    }
+}
+
+/// Three interleaved dot products `Σ_k w[3k + c] h[k]`, c = 0, 1, 2, with a fixed
+/// summation order (bit-reproducible).
+#[inline]
+fn dot3(w: &[f64], hv: &[f64]) -> (f64, f64, f64) {
+    let len = hv.len();
+    let mut a = [0.0f64; 6];
+    let mut k = 0;
+    while k + 2 <= len {
+        let h0 = hv[k];
+        let h1 = hv[k + 1];
+        let w0 = &w[3 * k..3 * k + 6];
+        a[0] += w0[0] * h0;
+        a[1] += w0[1] * h0;
+        a[2] += w0[2] * h0;
+        a[3] += w0[3] * h1;
+        a[4] += w0[4] * h1;
+        a[5] += w0[5] * h1;
+        k += 2;
+    }
+    if k < len {
+        a[0] += w[3 * k] * hv[k];
+        a[1] += w[3 * k + 1] * hv[k];
+        a[2] += w[3 * k + 2] * hv[k];
+    }
+    (a[0] + a[3], a[1] + a[4], a[2] + a[5])
+}
