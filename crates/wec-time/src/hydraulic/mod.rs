@@ -16,6 +16,7 @@ pub mod error;
 pub mod gas;
 pub mod pto;
 pub mod results;
+pub mod run;
 pub mod study;
 pub mod thermal;
 
@@ -27,5 +28,6 @@ pub use gas::{
 };
 pub use pto::{HydraulicPto, MotionStats, HYDRAULIC_STATES, STATE_VOL1};
 pub use results::{check_gas, HydraulicSample, RunRecorder, RunSummary};
+pub use run::{run_hydraulic, run_once, summarise, HydraulicRun};
 pub use study::{brent_maximize, optimize_control_g, par_grid, par_map, Maximum, Progress};
 pub use thermal::{solve_gas_charge, GasAverages, ThermalOptions, ThermalSolution};

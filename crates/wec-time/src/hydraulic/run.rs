@@ -1,0 +1,130 @@
+//! Running the hydraulic PTO in the Cummins solver, with the gas temperature iteration
+//! (MODEL.md §7; chapter §3.7.4–3.7.6).
+//!
+//! [`run_hydraulic`] takes a prepared [`Simulation`] (body, waves, time grid, averaging window)
+//! and a [`HydraulicConfig`], chooses the entropy constants by [`super::thermal`] (each
+//! iteration is one run of the simulation) and returns the summary of the accepted run.
+//!
+//! The averaging window is the simulation's (`SimulationConfig::averaging`): use
+//! `Averaging::From(t0)` to choose it. Since every run starts from the mean gas state found by
+//! the iteration, `Averaging::From(0.0)` is adequate for long irregular runs; a warm-up of a
+//! few minutes removes the start-up of the body from rest (docs/validation.md shows both).
+
+use super::circuit::HydraulicConfig;
+use super::error::HydraulicError;
+use super::pto::{HydraulicPto, MotionStats, HYDRAULIC_STATES};
+use super::results::RunSummary;
+use super::thermal::{solve_gas_charge, ThermalOptions, ThermalSolution};
+use crate::output::SimulationResult;
+use crate::pto::Pto;
+use crate::solver::Simulation;
+
+/// A finished hydraulic run.
+#[derive(Clone, Debug)]
+pub struct HydraulicRun {
+    /// Time averages over the simulation's averaging window.
+    pub summary: RunSummary,
+    /// The PTO of the accepted run (its charge and initial HP gas volume).
+    pub pto: HydraulicPto,
+    /// The solver's result of the accepted run (series, warnings, …).
+    pub result: SimulationResult,
+    /// The temperature iteration: every run's charge, start state and gas averages.
+    pub thermal: ThermalSolution<()>,
+}
+
+/// Run `pto` once in `sim` and summarise the averaging window (the PTO must be the
+/// single-heave-DOF hydraulic PTO of this module, on DOF `pto.dof()`).
+pub fn run_once(
+    sim: &Simulation,
+    pto: &HydraulicPto,
+) -> Result<(RunSummary, SimulationResult), HydraulicError> {
+    let result = sim.run(pto)?;
+    let summary = summarise(sim, pto, &result)?;
+    Ok((summary, result))
+}
+
+/// The [`RunSummary`] of a finished run of `pto` in `sim`.
+pub fn summarise(
+    sim: &Simulation,
+    pto: &HydraulicPto,
+    result: &SimulationResult,
+) -> Result<RunSummary, HydraulicError> {
+    let t0 = sim.averaging_start();
+    let t1 = result.summary.averaging_end;
+    let z0: Vec<f64> = if t0 == 0.0 {
+        pto.initial_state()
+    } else {
+        let ts = &result.series;
+        let k = ts
+            .time
+            .iter()
+            .position(|&t| (t - t0).abs() <= 1e-9 * t0.max(1.0))
+            .ok_or_else(|| {
+                HydraulicError::Solver(format!(
+                    "the run recorded no sample at the start of the averaging window t = {t0} s: \
+                     record_every must divide the start step {}",
+                    (t0 / sim.dt()).round()
+                ))
+            })?;
+        (0..HYDRAULIC_STATES).map(|q| ts.pto_states[q][k]).collect()
+    };
+    let d = pto.dof();
+    let motion = MotionStats {
+        held_fraction: result.summary.held_fraction,
+        max_displacement: result.summary.max_displacement[d],
+        max_velocity: result.summary.max_velocity[d],
+    };
+    let mut s = pto.summary((t0, &z0), (t1, &result.final_pto_state), &motion)?;
+    // Largest HP pressure over the recorded samples of the window.
+    if let Some(ip1) = result
+        .series
+        .pto_output_names
+        .iter()
+        .position(|n| n == "p1_bar")
+    {
+        let ts = &result.series;
+        s.p1_max = ts
+            .time
+            .iter()
+            .zip(&ts.pto_outputs[ip1])
+            .filter(|(&t, _)| t >= t0)
+            .map(|(_, &p)| p * 1e5)
+            .fold(f64::NAN, f64::max);
+    }
+    Ok(s)
+}
+
+/// Run the hydraulic PTO `config` (on DOF `dof` of the model) in `sim` with the temperature
+/// iteration of [`super::thermal`]; the accepted run is returned.
+pub fn run_hydraulic(
+    sim: &Simulation,
+    config: &HydraulicConfig,
+    dof: usize,
+    n_dofs: usize,
+    opts: &ThermalOptions,
+) -> Result<HydraulicRun, HydraulicError> {
+    config.validate()?;
+    let sol = solve_gas_charge(
+        &config.accumulators,
+        config.gas_temperature,
+        opts,
+        |charge, init| {
+            let pto = HydraulicPto::on_dof(n_dofs, dof, *config, *charge, init.vol1)?;
+            let (s, r) = run_once(sim, &pto)?;
+            Ok((s.gas_averages(), (s, pto, r)))
+        },
+    )?;
+    let (summary, pto, result) = sol.output;
+    Ok(HydraulicRun {
+        summary,
+        pto,
+        result,
+        thermal: ThermalSolution {
+            charge: sol.charge,
+            initial: sol.initial,
+            history: sol.history,
+            output: (),
+            converged: sol.converged,
+        },
+    })
+}

@@ -1,0 +1,120 @@
+//! Exploratory runs of the hydraulic PTO in the library solver; `--ignored --nocapture`.
+
+mod hydraulic_support;
+
+use hydraulic_support::*;
+use wec_hydro::hemisphere::Hemisphere;
+use wec_time::hydraulic::{run_hydraulic, HydraulicConfig, RunSummary, ThermalOptions};
+use wec_time::{
+    Averaging, MemoryFunctions, MemoryOptions, Simulation, SimulationConfig, WaveInput,
+};
+
+fn line(tag: &str, s: &RunSummary, scale: f64) {
+    println!(
+        "{tag}: P={:.3} Pm={:.3} sd={:.2}% p1={:.1} p2={:.1} T=({:.1},{:.1}) held={:.3} xmax={:.2} bal={:.1e}",
+        s.mean_power / scale,
+        s.machine_power / scale,
+        100.0 * s.machine_power_std / s.machine_power,
+        s.p1_mean / 1e5,
+        s.p2_mean / 1e5,
+        s.t1_mean,
+        s.t2_mean,
+        s.held_fraction,
+        s.max_displacement,
+        s.energy_balance_error
+    );
+}
+
+#[test]
+#[ignore]
+fn solver_vs_reference() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let mem = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
+    println!("memory window {:?}", mem.diagnostics().suggested_window);
+    let cfg = HydraulicConfig::chapter_3_7_5();
+    let waves = pm_sea(1.5, 11.0, 1);
+    let sc = SimulationConfig {
+        duration: 7200.0,
+        averaging: Averaging::From(0.0),
+        record_every: 72000,
+        ..Default::default()
+    };
+    let sim =
+        Simulation::with_memory(&h, &mem, &WaveInput::Components(waves.clone()), &sc).unwrap();
+    let t = std::time::Instant::now();
+    let run = run_hydraulic(&sim, &cfg, 0, 1, &ThermalOptions::default()).unwrap();
+    println!(
+        "{} iterations in {:?}",
+        run.thermal.history.len(),
+        t.elapsed()
+    );
+    line("solver 3.7.5", &run.summary, 2.25e3);
+    println!(
+        "solver pto power {:.4} vs mine {:.4}",
+        run.result.summary.mean_pto_power / 2.25e3,
+        run.summary.mean_power / 2.25e3
+    );
+    let t = std::time::Instant::now();
+    let (s, _) = wec_time::hydraulic::run_once(&sim, &run.pto).unwrap();
+    println!("one run {:?}", t.elapsed());
+    line("solver 3.7.5 rerun", &s, 2.25e3);
+    let r = simulate(
+        &h,
+        &waves,
+        RefPto::Hydraulic {
+            config: cfg,
+            charge: run.pto.charge,
+            vol1: run.pto.initial_vol1,
+        },
+        &RefSettings::default(),
+    )
+    .unwrap();
+    println!(
+        "reference: P={:.3} Pm={:.3} sd={:.2}% p1={:.1} p2={:.1} held={:.3}",
+        r.mean_power / 2.25e3,
+        r.machine_power / 2.25e3,
+        100.0 * r.machine_power_std / r.machine_power,
+        r.p1_mean / 1e5,
+        r.p2_mean / 1e5,
+        r.held_fraction
+    );
+    // Regular latching.
+    let w = wec_waves::WaveComponents::regular(0.667, 2.0 * std::f64::consts::PI / 9.0, 0.0);
+    for &(rr, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+        let cfg = HydraulicConfig::chapter_3_7_6(g, rr, 3.45).unwrap();
+        let sc = SimulationConfig {
+            duration: 2100.0,
+            averaging: Averaging::From(300.0),
+            record_every: 3000,
+            ..Default::default()
+        };
+        let sim =
+            Simulation::with_memory(&h, &mem, &WaveInput::Components(w.clone()), &sc).unwrap();
+        let run = run_hydraulic(&sim, &cfg, 0, 1, &ThermalOptions::default()).unwrap();
+        line(&format!("solver R={rr}"), &run.summary, 1e3);
+        let set = RefSettings {
+            duration: 2100.0,
+            warmup: 300.0,
+            ..Default::default()
+        };
+        let r = simulate(
+            &h,
+            &w,
+            RefPto::Hydraulic {
+                config: cfg,
+                charge: run.pto.charge,
+                vol1: run.pto.initial_vol1,
+            },
+            &set,
+        )
+        .unwrap();
+        println!(
+            "reference R={rr}: P={:.3} Pm={:.3} p1={:.1} p2={:.1} held={:.3}",
+            r.mean_power / 1e3,
+            r.machine_power / 1e3,
+            r.p1_mean / 1e5,
+            r.p2_mean / 1e5,
+            r.held_fraction
+        );
+    }
+}
