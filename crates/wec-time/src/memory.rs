@@ -855,13 +855,15 @@ mod tests {
         let mut out = [Complex64::new(0.0, 0.0)];
         for &s in &[0.0, 1e-3, 0.3, 7.0, 120.0] {
             filon_exp(&[&f], d, s, &mut out);
-            let exact_c = if s == 0.0 {
-                2.0
+            let exact_c = if s < 0.01 {
+                // Series Σ (−1)^m s^{2m} 2^{2m+2} / ((2m)! (2m+2)) (the closed form cancels).
+                2.0 - 2.0 * s * s + 4.0 / 9.0 * s.powi(4)
             } else {
                 2.0 * (2.0 * s).sin() / s + ((2.0 * s).cos() - 1.0) / (s * s)
             };
-            let exact_s = if s == 0.0 {
-                0.0
+            let exact_s = if s < 0.01 {
+                // Σ (−1)^m s^{2m+1} 2^{2m+3} / ((2m+1)! (2m+3)).
+                8.0 / 3.0 * s - 16.0 / 15.0 * s.powi(3)
             } else {
                 -2.0 * (2.0 * s).cos() / s + (2.0 * s).sin() / (s * s)
             };
