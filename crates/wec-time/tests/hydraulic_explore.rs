@@ -118,3 +118,57 @@ fn solver_vs_reference() {
         );
     }
 }
+
+#[test]
+#[ignore]
+fn solver_convergence() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let mem = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
+    let cfg = HydraulicConfig::chapter_3_7_5();
+    let waves = WaveInput::Components(pm_sea(1.5, 11.0, 1));
+    for &(dt, rad, win) in &[
+        (0.1, wec_time::RadiationMethod::Convolution, None),
+        (0.05, wec_time::RadiationMethod::Convolution, None),
+        (0.025, wec_time::RadiationMethod::Convolution, None),
+        (0.2, wec_time::RadiationMethod::Convolution, None),
+        (0.1, wec_time::RadiationMethod::StateSpace, None),
+        (0.1, wec_time::RadiationMethod::Convolution, Some(8.0)),
+        (0.1, wec_time::RadiationMethod::Convolution, Some(30.0)),
+        (0.1, wec_time::RadiationMethod::Convolution, Some(60.0)),
+    ] {
+        let sc = SimulationConfig {
+            dt,
+            duration: 7200.0,
+            averaging: Averaging::From(0.0),
+            record_every: 1_000_000,
+            radiation: rad,
+            memory_window: win,
+            ..Default::default()
+        };
+        let sim = Simulation::with_memory(&h, &mem, &waves, &sc).unwrap();
+        let t = std::time::Instant::now();
+        let run = run_hydraulic(&sim, &cfg, 0, 1, &ThermalOptions::default()).unwrap();
+        let el = t.elapsed() / run.thermal.history.len() as u32;
+        line(
+            &format!("dt={dt} {rad:?} win={win:?} ({el:?}/run)"),
+            &run.summary,
+            2.25e3,
+        );
+    }
+    let w = WaveInput::regular(0.667, 2.0 * std::f64::consts::PI / 9.0, 0.0);
+    for &(rr, g) in &[(1.0, 0.86e-6), (16.0, 7.7e-6)] {
+        let cfg = HydraulicConfig::chapter_3_7_6(g, rr, 3.45).unwrap();
+        for &dt in &[0.2, 0.1, 0.05, 0.025] {
+            let sc = SimulationConfig {
+                dt,
+                duration: 2100.0,
+                averaging: Averaging::From(300.0),
+                record_every: (300.0 / dt).round() as usize,
+                ..Default::default()
+            };
+            let sim = Simulation::with_memory(&h, &mem, &w, &sc).unwrap();
+            let run = run_hydraulic(&sim, &cfg, 0, 1, &ThermalOptions::default()).unwrap();
+            line(&format!("R={rr} dt={dt}"), &run.summary, 1e3);
+        }
+    }
+}

@@ -29,5 +29,8 @@ pub use gas::{
 pub use pto::{HydraulicPto, MotionStats, HYDRAULIC_STATES, STATE_VOL1};
 pub use results::{check_gas, HydraulicSample, RunRecorder, RunSummary};
 pub use run::{run_hydraulic, run_once, summarise, HydraulicRun};
-pub use study::{brent_maximize, optimize_control_g, par_grid, par_map, Maximum, Progress};
+pub use study::{
+    brent_maximize, coulomb_grid, grid_r_g, hydraulic_power, optimize_control_g, optimize_g_for_r,
+    optimize_g_over_r, par_grid, par_map, ControlOptimum, CoulombPoint, GSearch, Maximum, Progress,
+};
 pub use thermal::{solve_gas_charge, GasAverages, ThermalOptions, ThermalSolution};

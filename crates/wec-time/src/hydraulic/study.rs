@@ -277,3 +277,168 @@ mod tests {
         assert!(optimize_control_g(Ok, -1.0, 1.0, 1e-6).is_err());
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Studies on the Cummins solver
+// ---------------------------------------------------------------------------------------------
+
+use super::circuit::HydraulicConfig;
+use super::results::RunSummary;
+use super::run::run_hydraulic;
+use super::thermal::ThermalOptions;
+use crate::pto::CoulombPto;
+use crate::solver::Simulation;
+
+/// The best control parameter `G` for one latching factor `R` (Fig. 3.17).
+#[derive(Clone, Debug)]
+pub struct ControlOptimum {
+    /// Latching release factor `R`.
+    pub r: f64,
+    /// Maximising control parameter `G` [s/kg].
+    pub g: f64,
+    /// The run at `G` (mean power, pressures, excursion, …).
+    pub summary: RunSummary,
+    /// Number of runs of the optimiser (each with its own temperature iteration).
+    pub evaluations: usize,
+}
+
+/// Search bracket and tolerance of the optimisation of `G`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GSearch {
+    /// Lower end of the bracket [s/kg].
+    pub g_lo: f64,
+    /// Upper end of the bracket [s/kg].
+    pub g_hi: f64,
+    /// Relative tolerance on `G`.
+    pub rel_tol: f64,
+}
+
+impl Default for GSearch {
+    /// `G ∈ [0.1, 50] × 10⁻⁶ s/kg` (the chapter's optima span 0.6–7.7 × 10⁻⁶), to 0.2 %.
+    fn default() -> Self {
+        GSearch {
+            g_lo: 0.1e-6,
+            g_hi: 50e-6,
+            rel_tol: 2e-3,
+        }
+    }
+}
+
+/// Mean absorbed power [W] of the hydraulic PTO `base` with control parameter `g` and
+/// release factor `r` in `sim` (single heave DOF), after the temperature iteration.
+pub fn hydraulic_power(
+    sim: &Simulation,
+    base: &HydraulicConfig,
+    g: f64,
+    r: f64,
+    thermal: &ThermalOptions,
+) -> Result<RunSummary, HydraulicError> {
+    let cfg = base.with_control_g(g)?.with_latching(r)?;
+    Ok(run_hydraulic(sim, &cfg, 0, 1, thermal)?.summary)
+}
+
+/// For latching factor `r`, the `G` maximising the mean absorbed power (Brent in `ln G`).
+pub fn optimize_g_for_r(
+    sim: &Simulation,
+    base: &HydraulicConfig,
+    r: f64,
+    search: &GSearch,
+    thermal: &ThermalOptions,
+) -> Result<ControlOptimum, HydraulicError> {
+    let m = optimize_control_g(
+        |g| Ok(hydraulic_power(sim, base, g, r, thermal)?.mean_power),
+        search.g_lo,
+        search.g_hi,
+        search.rel_tol,
+    )?;
+    let summary = hydraulic_power(sim, base, m.x, r, thermal)?;
+    Ok(ControlOptimum {
+        r,
+        g: m.x,
+        summary,
+        evaluations: m.evaluations + 1,
+    })
+}
+
+/// [`optimize_g_for_r`] for every `R` in `rs`, in parallel, in input order.
+pub fn optimize_g_over_r(
+    sim: &Simulation,
+    base: &HydraulicConfig,
+    rs: &[f64],
+    search: &GSearch,
+    thermal: &ThermalOptions,
+    progress: Option<Progress<'_>>,
+) -> Result<Vec<ControlOptimum>, HydraulicError> {
+    par_map(
+        rs,
+        |&r| optimize_g_for_r(sim, base, r, search, thermal),
+        progress,
+    )
+}
+
+/// The grid of runs over `(R, G)` (Figs 3.22–3.24): `out[i][j]` is the run at `rs[i]`,
+/// `gs[j]`, computed in parallel.
+pub fn grid_r_g(
+    sim: &Simulation,
+    base: &HydraulicConfig,
+    rs: &[f64],
+    gs: &[f64],
+    thermal: &ThermalOptions,
+    progress: Option<Progress<'_>>,
+) -> Result<Vec<Vec<RunSummary>>, HydraulicError> {
+    par_grid(
+        rs,
+        gs,
+        |&r, &g| hydraulic_power(sim, base, g, r, thermal),
+        progress,
+    )
+}
+
+/// One point of the constant-force study of Fig. 3.15.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoulombPoint {
+    /// Coulomb force Φ [N].
+    pub force: f64,
+    /// Mean absorbed power `P̄` [W] (3.93–3.94).
+    pub mean_power: f64,
+    /// Mean pumped flow per unit ram area, i.e. mean `|ξ'|` [m/s] (`q/Sc`, §3.7.5).
+    pub mean_speed: f64,
+    /// Fraction of time held.
+    pub held_fraction: f64,
+    /// Largest `|ξ|` [m].
+    pub max_displacement: f64,
+}
+
+/// The constant-Φ Coulomb study (Fig. 3.15): for every simulation `sims[i]` (e.g. one sea
+/// state per `Te`) and force `forces[j]` [N], the run with [`CoulombPto`] of level Φ and
+/// release factor `r`, in parallel. `out[i][j]`.
+pub fn coulomb_grid(
+    sims: &[Simulation],
+    forces: &[f64],
+    r: f64,
+    progress: Option<Progress<'_>>,
+) -> Result<Vec<Vec<CoulombPoint>>, HydraulicError> {
+    par_grid(
+        sims,
+        forces,
+        |sim, &phi| {
+            let pto = CoulombPto::single(phi, r)?;
+            let res = sim.run(&pto)?;
+            let s = &res.summary;
+            // P̄ = Φ mean|ξ'| exactly (3.93), so the mean speed follows from the exact P̄.
+            let mean_speed = if phi > 0.0 {
+                s.mean_pto_power / phi
+            } else {
+                f64::NAN
+            };
+            Ok(CoulombPoint {
+                force: phi,
+                mean_power: s.mean_pto_power,
+                mean_speed,
+                held_fraction: s.held_fraction,
+                max_displacement: s.max_displacement[0],
+            })
+        },
+        progress,
+    )
+}
