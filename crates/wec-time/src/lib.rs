@@ -35,7 +35,7 @@ pub mod hydraulic;
 pub use error::{TimeError, Warning, WarningKind};
 pub use excitation::WaveInput;
 pub use memory::{MemoryFunctions, MemoryOptions};
-pub use output::{SimulationResult, Summary, TimeSeries};
+pub use output::{Event, EventKind, SimulationResult, Summary, TimeSeries};
 pub use pto::{CoulombElement, CoulombPto, LinearPto, NoPto, Pto};
 pub use solver::{Averaging, RadiationMethod, Simulation, SimulationConfig};
 pub use state_space::{FitOptions, StateSpaceRadiation};

@@ -305,10 +305,46 @@ impl MemoryFunctions {
             .enumerate()
             .max_by(|a, b| a.1.total_cmp(b.1))
             .expect("non-empty scan");
-        if b_peak.is_nan() || b_peak <= 0.0 {
-            return Err(TimeError::Invalid(
-                "radiation damping is zero at every frequency: no memory function".into(),
-            ));
+        if b_peak.is_nan() {
+            return Err(TimeError::Invalid("radiation damping is NaN".into()));
+        }
+        if b_peak == 0.0 {
+            // No radiation damping at all (e.g. a mechanical test oscillator): g ≡ 0.
+            let a_inf = match hydro.added_mass_infinite() {
+                Some(a) if a.nrows() == n && a.ncols() == n && a.iter().all(|x| x.is_finite()) => a,
+                Some(_) => {
+                    return Err(TimeError::Invalid(format!(
+                        "A(∞) must be a finite {n}×{n} matrix"
+                    )))
+                }
+                None => hydro.added_mass(scan[scan.len() - 1]),
+            };
+            return Ok(MemoryFunctions {
+                n,
+                labels: hydro.dof_labels(),
+                pairs: Vec::new(),
+                d_omega: 1.0,
+                b_grid: Vec::new(),
+                wb_grid: Vec::new(),
+                samples: Vec::new(),
+                sample_dt: opts.sample_dt,
+                a_inf,
+                a_inf_source: AddedMassInfinity::Model,
+                diagnostics: MemoryDiagnostics {
+                    omega_cut: 0.0,
+                    d_omega: 1.0,
+                    omega_known: w_known,
+                    b_peak: 0.0,
+                    omega_peak: 0.0,
+                    b_end_ratio: 0.0,
+                    tail_exponents: Vec::new(),
+                    tail_fraction: 0.0,
+                    decay_time: 0.0,
+                    suggested_window: opts.sample_dt,
+                    window_error_bound: 0.0,
+                },
+                warnings,
+            });
         }
         let omega_peak = scan[ipk];
         let omega_cut;
@@ -620,6 +656,9 @@ impl MemoryFunctions {
     /// Evaluate `g` (or `g'` when `derivative`) of every active pair at times `s` [s].
     fn eval_pairs(&self, s: &[f64], derivative: bool) -> Vec<Vec<f64>> {
         let np = self.pairs.len();
+        if np == 0 {
+            return Vec::new();
+        }
         let grids: Vec<&[f64]> = if derivative {
             self.wb_grid.iter().map(|v| v.as_slice()).collect()
         } else {
@@ -707,7 +746,7 @@ impl MemoryFunctions {
 
     /// Length [s] of the stored samples.
     pub fn horizon(&self) -> f64 {
-        (self.samples.first().map_or(1, |s| s.len()) - 1) as f64 * self.sample_dt
+        (self.samples.first().map_or(1, |s| s.len().max(1)) - 1) as f64 * self.sample_dt
     }
 
     /// Sample times `k · sample_dt` [s].

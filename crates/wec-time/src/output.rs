@@ -176,6 +176,32 @@ pub struct Summary {
     pub frequency_domain_power: Option<f64>,
 }
 
+/// Kind of a stick–slip event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventKind {
+    /// The stroke velocity reached zero and the stroke is held (`|f_h| ≤ R Φ`).
+    Stop,
+    /// The stroke velocity reached zero and the motion reversed at once (`|f_h| > R Φ`).
+    Reversal,
+    /// A held stroke was released (`|f_h|` reached `R Φ`).
+    Release,
+}
+
+/// A located stick–slip event.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event {
+    /// Time [s] (located inside the step to 10⁻¹⁰ dt).
+    pub time: f64,
+    /// What happened.
+    pub kind: EventKind,
+    /// Stroke position `dᵀξ` at the event [m or rad].
+    pub stroke: f64,
+    /// Force on the stroke `f_h` (3.92) at the event [N] (after the event for a stop).
+    pub force: f64,
+    /// Coulomb level Φ at the event [N].
+    pub level: f64,
+}
+
 /// Everything a run returns.
 #[derive(Clone, Debug)]
 pub struct SimulationResult {
@@ -187,4 +213,6 @@ pub struct SimulationResult {
     pub warnings: Vec<Warning>,
     /// Final PTO internal states.
     pub final_pto_state: Vec<f64>,
+    /// Stick–slip events in time order (at most the first 10⁶ are kept).
+    pub events: Vec<Event>,
 }

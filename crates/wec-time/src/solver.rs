@@ -64,7 +64,7 @@ use crate::error::{positive, TimeError, Warning, WarningKind};
 use crate::excitation::{component_forces, ExcitationSeries, WaveInput};
 use crate::freq::{frequency_domain_power, FrequencyPoint};
 use crate::memory::{MemoryDiagnostics, MemoryFunctions, MemoryOptions};
-use crate::output::{SimulationResult, Summary, TimeSeries};
+use crate::output::{Event, EventKind, SimulationResult, Summary, TimeSeries};
 use crate::pto::Pto;
 use crate::state_space::{FitOptions, Pole, StateSpaceRadiation};
 
@@ -671,6 +671,7 @@ struct Runner<'a> {
     yt: Vec<f64>,
     bufs: [Vec<f64>; 4],
     events: usize,
+    event_log: Vec<Event>,
     event_warned: bool,
     warnings: Vec<Warning>,
 }
@@ -809,6 +810,7 @@ impl<'a> Runner<'a> {
                 vec![0.0; len],
             ],
             events: 0,
+            event_log: Vec::new(),
             event_warned: false,
             warnings,
         })
@@ -1179,16 +1181,33 @@ impl<'a> Runner<'a> {
             self.events += 1;
             tau += th_hi * sigma;
             ystart.copy_from_slice(yhi);
-            match *mode {
+            let kind = match *mode {
                 Contact::Slip(_) => {
                     self.zero_stroke(ystart);
                     *mode = self.mode_after_stop(tau, ystart);
+                    if *mode == Contact::Stick {
+                        EventKind::Stop
+                    } else {
+                        EventKind::Reversal
+                    }
                 }
                 Contact::Stick => {
                     self.event_at(tau, ystart, Contact::Stick);
                     *mode = Contact::Slip(if self.lambda < 0.0 { 1.0 } else { -1.0 });
+                    EventKind::Release
                 }
                 Contact::Free => unreachable!("no events without a Coulomb element"),
+            };
+            if self.event_log.len() < 1_000_000 {
+                let c = self.coul.as_ref().expect("Coulomb element");
+                let stroke = (0..self.n).map(|i| c.d[i] * ystart[i]).sum();
+                self.event_log.push(Event {
+                    time: self.step as f64 * h + tau,
+                    kind,
+                    stroke,
+                    force: -self.lambda,
+                    level: self.phi,
+                });
             }
         }
         if *mode == Contact::Stick {
@@ -1370,6 +1389,7 @@ impl<'a> Runner<'a> {
             },
             warnings,
             final_pto_state: y[2 * n..2 * n + m].to_vec(),
+            events: std::mem::take(&mut self.event_log),
         })
     }
 }
