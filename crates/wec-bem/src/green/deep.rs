@@ -358,7 +358,7 @@ fn interpolate(
 
 /// Far-field expansion for `D > 30`.
 #[inline]
-fn far_field(r: f64, a: f64, d: f64) -> DeepEval {
+fn far_field(r: f64, a: f64, d: f64, j0: f64, j1: f64) -> DeepEval {
     let c = a / d;
     let inv_d = 1.0 / d;
     // term_n = n!/D^{n+1}
@@ -391,8 +391,8 @@ fn far_field(r: f64, a: f64, d: f64) -> DeepEval {
     let (mut ej0, mut ej1) = (0.0, 0.0);
     if a < 700.0 {
         let ea = (-a).exp();
-        ej0 = ea * bessel_j0(r);
-        ej1 = ea * bessel_j1(r);
+        ej0 = ea * j0;
+        ej1 = ea * j1;
         if r >= 2.0 {
             f -= PI * ea * bessel_y0(r);
             f_r += PI * ea * bessel_y1(r);
@@ -411,10 +411,17 @@ fn far_field(r: f64, a: f64, d: f64) -> DeepEval {
 #[inline]
 pub(crate) fn eval_core(r: f64, v: f64) -> DeepEval {
     let r = r.abs();
+    eval_core_with(r, v, bessel_j0(r), bessel_j1(r))
+}
+
+/// As [`eval_core`], with `R ≥ 0` and the Bessel values `J0(R)`, `J1(R)` supplied by the
+/// caller (the finite-depth function shares them between its four images).
+#[inline]
+pub(crate) fn eval_core_with(r: f64, v: f64, j0: f64, j1: f64) -> DeepEval {
     let a = (-v).max(0.0);
     let d = (r * r + a * a).sqrt();
     if d > D_FAR {
-        return far_field(r, a, d);
+        return far_field(r, a, d, j0, j1);
     }
     if d == 0.0 {
         return DeepEval {
@@ -433,8 +440,8 @@ pub(crate) fn eval_core(r: f64, v: f64) -> DeepEval {
         interpolate(&tab.cart, (r, HC, NC), (a, HC, NC))
     };
     let ea = (-a).exp();
-    let ej0 = ea * bessel_j0(r);
-    let ej1 = ea * bessel_j1(r);
+    let ej0 = ea * j0;
+    let ej1 = ea * j1;
     let lg = (d + a).ln();
     let f = g - ej0 * lg;
     DeepEval {

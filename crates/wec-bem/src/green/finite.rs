@@ -54,7 +54,7 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use super::deep::{bessel_j0, bessel_j1, bessel_y0, bessel_y1, eval_core, init_tables};
+use super::deep::{bessel_j0, bessel_j1, bessel_y0, bessel_y1, eval_core_with, init_tables};
 use super::quad::gauss_legendre;
 use super::{GreenError, GreenTerm};
 
@@ -391,9 +391,11 @@ impl FiniteDepthGreen {
         let sg = [1.0, 1.0, -1.0, -1.0];
         let (mut val, mut dr, mut dz) = (0.0, 0.0, 0.0);
         let (mut esum, mut edz) = (0.0, 0.0);
+        let kr = k * r;
+        let (kj0, kj1) = (bessel_j0(kr), bessel_j1(kr));
         for j in 0..4 {
             let v = vs[j];
-            let d = eval_core(k * r, k * v);
+            let d = eval_core_with(kr, k * v, kj0, kj1);
             let [p, p_r, p_v] = self.table.eval(r, v);
             val += k2 * d.f + p;
             dr += kk2 * d.f_r + p_r;
