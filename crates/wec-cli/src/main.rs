@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod case;
 mod cmd;
 mod figures;
 mod plot;
@@ -37,6 +38,8 @@ enum Command {
     Freq(cmd::freq::FreqArgs),
     /// Regenerate the chapter's figures (PNG, SVG and the CSV behind each).
     Figures(cmd::figures::FiguresArgs),
+    /// Run a case file (bodies, PTOs, moorings, waves; frequency or time domain).
+    Run(cmd::run::RunArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Hydro(c) => cmd::hydro::run(c),
         Command::Freq(a) => cmd::freq::run(a),
         Command::Figures(a) => cmd::figures::run(a),
+        Command::Run(a) => cmd::run::run(a),
     };
     match result {
         Ok(report) => {

@@ -4,3 +4,4 @@ pub mod common;
 pub mod figures;
 pub mod freq;
 pub mod hydro;
+pub mod run;

@@ -1,0 +1,301 @@
+//! `wec run CASE.toml`: a multi-body case file, frequency or time domain (MODEL.md §6;
+//! (3.74)–(3.77), (3.63), (3.84)–(3.85)). Schema: `docs/case-file.md`.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use serde_json::{json, Map, Value};
+use wec_freq::{wave_power_per_metre, Device};
+use wec_hydro::Hydrodynamics;
+
+use crate::case::{self, Case, Domain, PtoOptimize, Waves};
+use crate::report::Report;
+
+/// Override of the case's body-to-body coupling.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnOff {
+    /// Keep the off-diagonal blocks of A, B (and memory functions).
+    On,
+    /// Drop them.
+    Off,
+}
+
+/// Arguments of `wec run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The case file (TOML; see docs/case-file.md). Paths inside it are relative to it.
+    pub case: PathBuf,
+    /// Override `[analysis] coupling`: body-to-body hydrodynamic coupling on or off.
+    #[arg(long, value_enum)]
+    pub coupling: Option<OnOff>,
+    /// Override `[analysis] domain`: `frequency` solves the same case in the frequency
+    /// domain (the time settings are then unused); `time` needs them in the case.
+    #[arg(long, value_enum)]
+    pub domain: Option<DomainArg>,
+}
+
+/// Values of `--domain`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DomainArg {
+    /// Frequency domain.
+    Frequency,
+    /// Time domain (the case must give `[analysis] duration`, …).
+    Time,
+}
+
+/// Per-DOF and per-PTO statistics of a run.
+pub struct Stats {
+    /// Per assembly DOF: amplitude (regular: first harmonic; irregular: 2σ) [m, rad].
+    pub amplitude: Vec<f64>,
+    /// Per DOF: standard deviation [m, rad].
+    pub std: Vec<f64>,
+    /// Per DOF: phase of the first harmonic relative to the wave elevation at the origin
+    /// [deg] (regular waves only).
+    pub phase_deg: Vec<Option<f64>>,
+    /// Per PTO: mean power [W].
+    pub power: Vec<f64>,
+    /// Per PTO: stroke amplitude (regular: first harmonic; irregular: 2σ) [m, rad].
+    pub stroke_amplitude: Vec<f64>,
+    /// Per PTO: stroke standard deviation [m, rad].
+    pub stroke_std: Vec<f64>,
+}
+
+/// Run `wec run`.
+pub fn run(a: &RunArgs) -> Result<Report> {
+    let mut case = case::load(&a.case)?;
+    if let Some(c) = a.coupling {
+        case.coupling = c == OnOff::On;
+        case.system = case.system.with_coupling(case.coupling);
+    }
+    match (a.domain, &case.domain) {
+        (Some(DomainArg::Frequency), _) => case.domain = Domain::Frequency,
+        (Some(DomainArg::Time), Domain::Frequency) => anyhow::bail!(
+            "--domain time: {} has no time-domain settings ([analysis] domain = \"time\", duration, dt, ramp)",
+            a.case.display()
+        ),
+        _ => {}
+    }
+    choose_pto_coefficients(&mut case)?;
+    let (stats, extra) = match &case.domain {
+        Domain::Frequency => (frequency(&case)?, Map::new()),
+        Domain::Time(_) => time(&case)?,
+    };
+    Ok(report(&case, &stats, extra))
+}
+
+/// Apply the `optimize` settings of the PTOs, in order (each given the ones before it).
+pub fn choose_pto_coefficients(case: &mut Case) -> Result<()> {
+    for p in 0..case.system.ptos.len() {
+        let Some(opt) = case.optimize[p] else {
+            continue;
+        };
+        let name = case.system.ptos[p].name.clone();
+        let ctx = || format!("optimising PTO '{name}'");
+        let dev = case.system.device();
+        let (c, k) = match (&case.waves, opt) {
+            (Waves::Regular { omega, .. }, PtoOptimize::Damping) => (
+                dev.optimal_damping(*omega, p).with_context(ctx)?,
+                dev.ptos[p].stiffness,
+            ),
+            (Waves::Regular { omega, .. }, PtoOptimize::DampingStiffness) => {
+                dev.optimal_reactive(*omega, p).with_context(ctx)?
+            }
+            (Waves::Irregular { components, .. }, PtoOptimize::Damping) => (
+                dev.optimal_damping_irregular(components, p)
+                    .with_context(ctx)?
+                    .0,
+                dev.ptos[p].stiffness,
+            ),
+            (Waves::Irregular { .. }, PtoOptimize::DampingStiffness) => {
+                anyhow::bail!("PTO '{name}': optimize = \"damping,stiffness\" needs a regular wave")
+            }
+        };
+        case.system.ptos[p].damping = c;
+        case.system.ptos[p].stiffness = k;
+    }
+    Ok(())
+}
+
+/// The frequency-domain statistics (3.74)–(3.77) for a regular wave, (3.63) for a sea.
+pub fn frequency(case: &Case) -> Result<Stats> {
+    let dev: Device<'_> = case.system.device();
+    dev.validate()?;
+    let n = dev.n();
+    let np = dev.ptos.len();
+    match &case.waves {
+        Waves::Regular { omega, amplitude } => {
+            let r = dev.respond(*omega, *amplitude)?;
+            let amp: Vec<f64> = r.displacement.iter().map(|x| x.norm()).collect();
+            Ok(Stats {
+                std: amp.iter().map(|x| x / 2f64.sqrt()).collect(),
+                phase_deg: r
+                    .displacement
+                    .iter()
+                    .map(|x| Some(x.arg().to_degrees()))
+                    .collect(),
+                amplitude: amp,
+                power: r.ptos.iter().map(|p| p.power).collect(),
+                stroke_amplitude: r.ptos.iter().map(|p| p.displacement.norm()).collect(),
+                stroke_std: r
+                    .ptos
+                    .iter()
+                    .map(|p| p.displacement.norm() / 2f64.sqrt())
+                    .collect(),
+            })
+        }
+        Waves::Irregular { components, .. } => {
+            // Power and DOF spread exactly as `wec freq` computes them (3.63–3.64).
+            let ip = dev.irregular_power(components)?;
+            let mut stroke_var = vec![0.0; np];
+            for (&w, &amp) in components.omega.iter().zip(&components.amplitude) {
+                let r = dev.respond(w, amp)?;
+                for (v, p) in stroke_var.iter_mut().zip(&r.ptos) {
+                    *v += 0.5 * p.displacement.norm_sqr();
+                }
+            }
+            let std: Vec<f64> = (0..n).map(|i| ip.displacement_std[i]).collect();
+            let sstd: Vec<f64> = stroke_var.iter().map(|v| v.sqrt()).collect();
+            Ok(Stats {
+                amplitude: std.iter().map(|s| 2.0 * s).collect(),
+                phase_deg: vec![None; n],
+                std,
+                power: ip.per_pto.clone(),
+                stroke_amplitude: sstd.iter().map(|s| 2.0 * s).collect(),
+                stroke_std: sstd,
+            })
+        }
+    }
+}
+
+/// The JSON contract: `{"bodies": {NAME: {"heave_amplitude", "heave_std", …}}, "ptos":
+/// {NAME: {"mean_power", "relative_amplitude", …}}, "analysis": "frequency"|"time", …}`.
+fn report(case: &Case, s: &Stats, extra: Map<String, Value>) -> Report {
+    let asm = &case.system.assembly;
+    let dofs = asm.dofs().to_vec();
+    let mut bodies = Map::new();
+    for (bi, b) in asm.bodies().iter().enumerate() {
+        let mut o = Map::new();
+        for (i, d) in dofs.iter().enumerate() {
+            if d.body != bi {
+                continue;
+            }
+            let m = d.mode.name();
+            o.insert(format!("{m}_amplitude"), json!(s.amplitude[i]));
+            o.insert(format!("{m}_std"), json!(s.std[i]));
+            if let Some(p) = s.phase_deg[i] {
+                o.insert(format!("{m}_phase_deg"), json!(p));
+            }
+        }
+        bodies.insert(b.name.clone(), Value::Object(o));
+    }
+    let mut ptos = Map::new();
+    for (p, pto) in case.system.ptos.iter().enumerate() {
+        ptos.insert(
+            pto.name.clone(),
+            json!({
+                "mean_power": s.power[p],
+                "relative_amplitude": s.stroke_amplitude[p],
+                "relative_std": s.stroke_std[p],
+                "damping": pto.damping,
+                "stiffness": pto.stiffness,
+            }),
+        );
+    }
+    let total: f64 = s.power.iter().sum();
+    let (analysis, domain_json) = match &case.domain {
+        Domain::Frequency => ("frequency", Value::Null),
+        Domain::Time(t) => (
+            "time",
+            json!({"dt": t.dt, "duration": t.duration, "ramp": t.ramp,
+                   "radiation": format!("{:?}", t.radiation).to_lowercase()}),
+        ),
+    };
+    let (waves_json, wave_text) = match &case.waves {
+        Waves::Regular { omega, amplitude } => {
+            let flux = wave_power_per_metre(asm, *omega, *amplitude);
+            (
+                json!({"kind": "regular", "period": std::f64::consts::TAU / omega, "omega": omega,
+                       "amplitude": amplitude, "heading_deg": case.system.heading.to_degrees(),
+                       "wave_power_per_metre": flux}),
+                format!(
+                    "regular wave T = {:.4} s, A_w = {amplitude} m ({flux:.6e} W/m)",
+                    std::f64::consts::TAU / omega
+                ),
+            )
+        }
+        Waves::Irregular {
+            spectrum,
+            components,
+        } => {
+            let flux = wec_waves::spectrum::wave_power_per_metre(
+                spectrum.as_ref(),
+                asm.depth(),
+                asm.density(),
+                asm.gravity(),
+            );
+            (
+                json!({"kind": "irregular", "spectrum": spectrum.describe(),
+                       "components": components.len(),
+                       "heading_deg": case.system.heading.to_degrees(),
+                       "wave_power_per_metre": flux}),
+                format!(
+                    "{} in {} components ({flux:.6e} W/m)",
+                    spectrum.describe(),
+                    components.len()
+                ),
+            )
+        }
+    };
+    let mut text = String::new();
+    if let Some(t) = &case.title {
+        text.push_str(&format!("{t}\n"));
+    }
+    text.push_str(&format!(
+        "{analysis} domain, {wave_text}, body-to-body coupling {}\n",
+        if case.coupling { "on" } else { "off" }
+    ));
+    let amp_word = match case.waves {
+        Waves::Regular { .. } => "amplitude",
+        Waves::Irregular { .. } => "2 sigma",
+    };
+    for i in 0..dofs.len() {
+        text.push_str(&format!(
+            "  {:<20} {amp_word} {:.6}, std {:.6}\n",
+            asm.dof_labels()[i],
+            s.amplitude[i],
+            s.std[i]
+        ));
+    }
+    for (p, pto) in case.system.ptos.iter().enumerate() {
+        text.push_str(&format!(
+            "  PTO {:<16} C = {:.6e}, K = {:.6e}: mean power {:.6e} W, stroke {amp_word} {:.6}\n",
+            pto.name, pto.damping, pto.stiffness, s.power[p], s.stroke_amplitude[p]
+        ));
+    }
+    text.push_str(&format!("  total mean power {total:.6e} W\n"));
+    let mut json = json!({
+        "case": case.path.display().to_string(),
+        "title": case.title,
+        "analysis": analysis,
+        "coupling": case.coupling,
+        "bodies": Value::Object(bodies),
+        "ptos": Value::Object(ptos),
+        "total_power": total,
+        "dof_labels": asm.dof_labels(),
+        "waves": waves_json,
+        "time": domain_json,
+        "hydro": case.sources.clone(),
+    });
+    if let Value::Object(m) = &mut json {
+        for (k, v) in extra {
+            m.insert(k, v);
+        }
+    }
+    Report::new(json, text)
+}
+
+/// The time-domain run (3.84)–(3.85) on the `wec-time` Cummins solver.
+pub fn time(_case: &Case) -> Result<(Stats, Map<String, Value>)> {
+    anyhow::bail!("the time domain of `wec run` is not available yet")
+}

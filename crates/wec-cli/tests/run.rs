@@ -1,0 +1,320 @@
+//! `wec run CASE.toml`: the JSON contract, one-body cases equal to `wec freq`, the RM3
+//! examples, and bad case files (file:line in the message, exit code 2).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn wec(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wec"))
+        .args(args)
+        .output()
+        .expect("run wec")
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let out = wec(args);
+    assert!(
+        out.status.success(),
+        "wec {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(s.trim().lines().count(), 1, "exactly one JSON line: {s}");
+    serde_json::from_str(s.trim()).expect("valid JSON")
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wec-run-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write_case(name: &str, text: &str) -> PathBuf {
+    let p = scratch(name).join("case.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn assert_case_error(case: &Path, line: Option<usize>, needle: &str) {
+    let out = wec(&["run", case.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(2), "should exit 2");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(needle),
+        "stderr should mention '{needle}': {err}"
+    );
+    if let Some(l) = line {
+        let tag = format!("case.toml:{l}:");
+        assert!(err.contains(&tag), "stderr should name {tag}: {err}");
+    }
+    assert!(!err.contains("panicked"), "panic: {err}");
+    assert!(out.stdout.is_empty(), "no JSON on error");
+}
+
+const HEMI: &str = r#"
+[hydro.h]
+hemisphere = { radius = 5.0 }
+
+[[body]]
+name = "buoy"
+hydro = "h"
+
+[[pto]]
+name = "pto"
+body = "buoy"
+damping = 40000.0
+"#;
+
+#[test]
+fn one_body_regular_case_equals_wec_freq_exactly() {
+    let case = write_case(
+        "onebody-reg",
+        &format!("{HEMI}\n[waves]\nkind = \"regular\"\nperiod = 9.0\namplitude = 1.0\n"),
+    );
+    let r = json_of(&["run", case.to_str().unwrap(), "--json"]);
+    let f = json_of(&[
+        "freq",
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--damping",
+        "40000",
+        "--json",
+    ]);
+    assert_eq!(r["analysis"], "frequency");
+    assert_eq!(r["ptos"]["pto"]["mean_power"], f["power"]);
+    assert_eq!(
+        r["bodies"]["buoy"]["heave_amplitude"],
+        f["displacement_amplitude"]
+    );
+    assert_eq!(
+        r["ptos"]["pto"]["relative_amplitude"],
+        f["displacement_amplitude"]
+    );
+}
+
+#[test]
+fn one_body_irregular_case_equals_wec_freq_exactly() {
+    let case = write_case(
+        "onebody-irr",
+        &format!("{HEMI}\n[waves]\nkind = \"irregular\"\nspectrum = \"pm\"\nhs = 2.0\nte = 9.0\n"),
+    );
+    let r = json_of(&["run", case.to_str().unwrap(), "--json"]);
+    let f = json_of(&[
+        "freq",
+        "--radius",
+        "5",
+        "--spectrum",
+        "pm",
+        "--hs",
+        "2",
+        "--te",
+        "9",
+        "--damping",
+        "40000",
+        "--json",
+    ]);
+    assert_eq!(r["ptos"]["pto"]["mean_power"], f["power"]);
+    assert_eq!(r["bodies"]["buoy"]["heave_std"], f["displacement_std"]);
+}
+
+#[test]
+fn one_body_optimised_damping_equals_wec_freq() {
+    let text = HEMI.replace("damping = 40000.0", "optimize = \"damping\"");
+    let case = write_case(
+        "onebody-opt",
+        &format!("{text}\n[waves]\nkind = \"regular\"\nperiod = 9.0\namplitude = 1.0\n"),
+    );
+    let r = json_of(&["run", case.to_str().unwrap(), "--json"]);
+    let f = json_of(&[
+        "freq",
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--optimize",
+        "damping",
+        "--json",
+    ]);
+    assert_eq!(r["ptos"]["pto"]["damping"], f["damping"]);
+    assert_eq!(r["ptos"]["pto"]["mean_power"], f["power"]);
+}
+
+#[test]
+fn rm3_examples_in_the_frequency_domain() {
+    let ex = repo().join("examples/rm3-regular.toml");
+    let on = json_of(&[
+        "run",
+        ex.to_str().unwrap(),
+        "--domain",
+        "frequency",
+        "--json",
+    ]);
+    let off = json_of(&[
+        "run",
+        ex.to_str().unwrap(),
+        "--domain",
+        "frequency",
+        "--coupling",
+        "off",
+        "--json",
+    ]);
+    for v in [&on, &off] {
+        assert_eq!(v["analysis"], "frequency");
+        for body in ["float", "spar"] {
+            assert!(v["bodies"][body]["heave_amplitude"].as_f64().unwrap() > 0.0);
+            assert!(v["bodies"][body]["heave_std"].as_f64().unwrap() > 0.0);
+        }
+        let p = v["ptos"]["pto"]["mean_power"].as_f64().unwrap();
+        // Below the two-body bound? At least below the wave power over 10 diameters.
+        assert!(p > 1e5 && p < 4.8e4 * 200.0, "{p}");
+        assert!(v["ptos"]["pto"]["relative_amplitude"].as_f64().unwrap() > 0.5);
+    }
+    assert_eq!(on["coupling"], true);
+    assert_eq!(off["coupling"], false);
+    let (p_on, p_off) = (
+        on["ptos"]["pto"]["mean_power"].as_f64().unwrap(),
+        off["ptos"]["pto"]["mean_power"].as_f64().unwrap(),
+    );
+    assert!(
+        (p_on - p_off).abs() > 1e-3 * p_on,
+        "coupling changes the answer"
+    );
+    let irr = repo().join("examples/rm3-irregular.toml");
+    let v = json_of(&[
+        "run",
+        irr.to_str().unwrap(),
+        "--domain",
+        "frequency",
+        "--json",
+    ]);
+    assert!(v["ptos"]["pto"]["mean_power"].as_f64().unwrap() > 0.0);
+    assert!(v["waves"]["spectrum"].as_str().unwrap().len() > 3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input.
+
+fn rm3_case(extra_body: &str, pto_between: &str) -> String {
+    let prefix = repo().join("data/rm3/rm3");
+    format!(
+        r#"[hydro.rm3]
+wamit = "{}"
+density = 1000.0
+
+[[body]]
+name = "float"
+hydro = "rm3"
+{extra_body}
+
+[[body]]
+name = "spar"
+hydro = "rm3"
+
+[[pto]]
+name = "pto"
+between = {pto_between}
+damping = 1.2e6
+
+[waves]
+kind = "regular"
+height = 2.5
+period = 8.0
+"#,
+        prefix.display()
+    )
+}
+
+#[test]
+fn unknown_key_is_an_error_with_its_line() {
+    let text = rm3_case("colour = \"red\"", r#"["float", "spar"]"#);
+    let case = write_case("unknown-key", &text);
+    assert_case_error(&case, Some(8), "unknown field `colour`");
+}
+
+#[test]
+fn pto_between_unknown_bodies() {
+    let case = write_case("pto-unknown", &rm3_case("", r#"["float", "buoy"]"#));
+    // The [[pto]] table starts at line 14.
+    assert_case_error(&case, Some(14), "no body named 'buoy'");
+}
+
+#[test]
+fn missing_body_and_missing_source_body() {
+    // A case without the spar body: the PTO refers to a body that is not defined.
+    let text = rm3_case("", r#"["float", "spar"]"#)
+        .replace("[[body]]\nname = \"spar\"\nhydro = \"rm3\"\n", "");
+    let case = write_case("missing-body", &text);
+    assert_case_error(&case, None, "no body named 'spar'");
+    // A body that is not in the WAMIT run.
+    let text = rm3_case("", r#"["float", "spar"]"#).replace("name = \"spar\"", "name = \"plate\"");
+    let case = write_case("missing-source-body", &text);
+    assert_case_error(&case, Some(10), "say which with source_body");
+}
+
+#[test]
+fn singular_mass_matrix() {
+    let zero = "mass_matrix = [[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0]]";
+    let case = write_case("singular", &rm3_case(zero, r#"["float", "spar"]"#));
+    assert_case_error(&case, Some(5), "singular");
+    // A rotation without a moment of inertia.
+    let rot = "modes = [\"heave\", \"pitch\"]\nmass = 725833.0";
+    let case = write_case("singular-rot", &rm3_case(rot, r#"["float", "spar"]"#));
+    assert_case_error(&case, Some(5), "singular");
+}
+
+#[test]
+fn wamit_file_with_a_short_line() {
+    let dir = scratch("short-wamit");
+    for e in ["1", "3", "hst", "mmx", "out", "cfg"] {
+        let mut t = std::fs::read_to_string(repo().join(format!("data/rm3/rm3.{e}"))).unwrap();
+        if e == "1" {
+            let mut lines: Vec<String> = t.lines().map(String::from).collect();
+            lines[499] = lines[499]
+                .split_whitespace()
+                .take(3)
+                .collect::<Vec<_>>()
+                .join(" ");
+            t = lines.join("\n");
+        }
+        std::fs::write(dir.join(format!("rm3.{e}")), t).unwrap();
+    }
+    let text = rm3_case("", r#"["float", "spar"]"#)
+        .replace(&repo().join("data/rm3/rm3").display().to_string(), "rm3");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = wec(&["run", case.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("case.toml:1:"), "{err}");
+    assert!(
+        err.contains("rm3.1:500:") && err.contains("expected 5 columns"),
+        "{err}"
+    );
+}
+
+#[test]
+fn wrong_values_name_field_and_range() {
+    let text = rm3_case("", r#"["float", "spar"]"#).replace("period = 8.0", "period = -8.0");
+    let case = write_case("neg-period", &text);
+    assert_case_error(&case, Some(19), "period = -8 is out of range");
+    let text = rm3_case("", r#"["float", "spar"]"#).replace("density = 1000.0\n", "");
+    let case = write_case("no-density", &text);
+    assert_case_error(&case, Some(1), "density is required");
+    let text = rm3_case("modes = [\"bob\"]", r#"["float", "spar"]"#);
+    let case = write_case("bad-mode", &text);
+    assert_case_error(&case, Some(5), "mode 'bob'");
+    let out = wec(&["run", "/nonexistent/case.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+}
