@@ -298,3 +298,86 @@ fn deep_water_green_is_send_sync_and_rejects_bad_k() {
     let g = DeepWaterGreen::from_omega(2.0, 9.81).unwrap();
     assert!((g.k() - 4.0 / 9.81).abs() < 1e-15);
 }
+
+/// Struve H0(x) = (2/π) ∫_0^{π/2} sin(x cos θ) dθ (test-side quadrature).
+fn struve_h0(x: f64) -> f64 {
+    let width = (0.5 / x.max(1.0)).min(0.2);
+    2.0 / PI * integrate(0.0, PI / 2.0, width, &|t| (x * t.cos()).sin())
+}
+
+/// Ei(x) = γ + ln x + Σ xⁿ/(n·n!) for 0 < x ≤ 40 (test-side series).
+fn ei(x: f64) -> f64 {
+    let (mut term, mut sum) = (1.0, 0.0);
+    for n in 1..400 {
+        term *= x / n as f64;
+        sum += term / n as f64;
+        if term / (n as f64) < 1e-18 * sum {
+            break;
+        }
+    }
+    0.577_215_664_901_532_9 + x.ln() + sum
+}
+
+#[test]
+fn closed_forms_on_the_free_surface_and_on_the_axis() {
+    // V = 0: F(R, 0) = −(π/2)[H0(R) + Y0(R)]
+    let mut worst = 0.0_f64;
+    for &r in &[
+        0.001, 0.05, 0.5, 2.9, 3.1, 7.0, 18.5, 29.95, 30.05, 33.0, 150.0,
+    ] {
+        let want = -PI / 2.0 * (struve_h0(r) + puruspe::Yn(0, r));
+        let got = wave_integral(r, 0.0);
+        let got_m = wave_integral(r, -1e-13); // V → 0⁻ is continuous
+        let s = scale_f(r, 0.0);
+        worst = worst.max(rel(got.f, want, s)).max(rel(got_m.f, want, s));
+    }
+    println!("V = 0 against Struve/Bessel closed form: worst {worst:.1e}");
+    assert!(worst < 5e-8);
+    // R = 0: F(0, V) = −e^V Ei(−V), F_R = 0
+    let mut worst = 0.0_f64;
+    for &v in &[
+        -1e-5_f64, -0.02, -0.7, -2.5, -9.0, -17.0, -29.0, -31.0, -40.0,
+    ] {
+        let want = -v.exp() * ei(-v);
+        let got = wave_integral(0.0, v);
+        let near = wave_integral(1e-9, v);
+        worst = worst
+            .max(rel(got.f, want, 1.0 / -v))
+            .max(rel(near.f, want, 1.0 / -v));
+        assert_eq!(got.f_r, 0.0);
+        // F_R → −R/(D(D − V)) · (1 + O(D)) near the axis: ≈ R/(2V²)
+        let lead_r = -1e-9 / (2.0 * v * v);
+        assert!(
+            (near.f_r - lead_r).abs() < 1e-8 + 0.5 * lead_r.abs(),
+            "{} {lead_r}",
+            near.f_r
+        );
+    }
+    println!("R = 0 against −e^V Ei(−V): worst {worst:.1e}");
+    assert!(worst < 5e-8);
+}
+
+#[test]
+fn logarithmic_singularity_at_the_origin() {
+    // F = −e^V [ln((D − V)/2) + γ + D] + O(D² ln D) (series of Y0 and of ∫e^s/√(R²+s²)ds).
+    for &d in &[1e-3, 1e-6, 1e-10] {
+        for &theta in &[0.0, 0.4, 1.0, 1.5, PI / 2.0] {
+            let (r, v) = (d * f64::sin(theta), -d * f64::cos(theta));
+            let w = wave_integral(r, v);
+            let lead = -v.exp() * (((d - v) / 2.0).ln() + 0.577_215_664_901_532_9 + d);
+            let tol = 5.0 * d * d * (1.0 + d.ln().abs()) + 5e-8;
+            assert!(
+                (w.f - lead).abs() < tol,
+                "D={d} θ={theta}: {} vs {lead}",
+                w.f
+            );
+            // F_R ≈ −R/(D(D − V)) (from the logarithm) + O(1)
+            let lead_r = -r / (d * (d - v));
+            assert!(
+                (w.f_r - lead_r).abs() < 2.0,
+                "D={d} θ={theta}: {} vs {lead_r}",
+                w.f_r
+            );
+        }
+    }
+}

@@ -186,3 +186,129 @@ fn finite_depth_green_is_send_sync_and_rejects_bad_input() {
     assert!(e.contains("k (ω²/g)"), "{e}");
     assert!(FiniteDepthGreen::new(10.0, 100.0).is_err());
 }
+
+/// Composite 16-point Gauss–Legendre, panels no wider than `width` (test copy).
+fn integrate(a: f64, b: f64, width: f64, f: &dyn Fn(f64) -> f64) -> f64 {
+    let n16 = 16;
+    let nodes: Vec<(f64, f64)> = (0..n16)
+        .map(|i| {
+            let mut t = (std::f64::consts::PI * (i as f64 + 0.75) / (n16 as f64 + 0.5)).cos();
+            let mut dp = 1.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, t);
+                for k in 2..=n16 {
+                    let kf = k as f64;
+                    let p2 = ((2.0 * kf - 1.0) * t * p1 - (kf - 1.0) * p0) / kf;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                dp = n16 as f64 * (t * p1 - p0) / (t * t - 1.0);
+                let dt = p1 / dp;
+                t -= dt;
+                if dt.abs() < 1e-16 {
+                    break;
+                }
+            }
+            (t, 2.0 / ((1.0 - t * t) * dp * dp))
+        })
+        .collect();
+    let n = ((b - a) / width).ceil().max(1.0) as usize;
+    let h = (b - a) / n as f64;
+    (0..n)
+        .map(|i| {
+            let m = a + (i as f64 + 0.5) * h;
+            nodes
+                .iter()
+                .map(|&(x, w)| w * 0.5 * h * f(m + 0.5 * h * x))
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// John's integral evaluated directly from N and D as written in the fixture header
+/// (independent of the library's image decomposition): returns `(PV ∫ N/D dμ, π N(k0)/D'(k0))`.
+fn john_direct(k: f64, h: f64, k0: f64, r: f64, z: f64, zeta: f64) -> (f64, f64) {
+    let n = |mu: f64| {
+        2.0 * (mu + k)
+            * (-mu * h).exp()
+            * (mu * (z + h)).cosh()
+            * (mu * (zeta + h)).cosh()
+            * puruspe::Jn(0, mu * r)
+    };
+    let d = |mu: f64| mu * (mu * h).sinh() - k * (mu * h).cosh();
+    let dprime = |mu: f64| (mu * h).sinh() + mu * h * (mu * h).cosh() - k * h * (mu * h).sinh();
+    let res = n(k0) / dprime(k0);
+    let f = |mu: f64| n(mu) / d(mu);
+    let width = (0.25 / h)
+        .min(std::f64::consts::PI / r.max(1e-9))
+        .min(0.25 * k0);
+    // PV: subtract the pole on [0, 2k0] (PV ∫_0^{2k0} dμ/(μ − k0) = 0)
+    let near = integrate(0.0, k0, width, &|mu| f(mu) - res / (mu - k0))
+        + integrate(k0, 2.0 * k0, width, &|mu| f(mu) - res / (mu - k0));
+    let vmax = [
+        z + zeta,
+        z - zeta - 2.0 * h,
+        zeta - z - 2.0 * h,
+        -z - zeta - 4.0 * h,
+    ]
+    .into_iter()
+    .fold(f64::NEG_INFINITY, f64::max);
+    let mu_max = 2.0 * k0 + 40.0 / (-vmax);
+    let tail = integrate(2.0 * k0, mu_max, width, &f);
+    (near + tail, std::f64::consts::PI * res)
+}
+
+#[test]
+fn finite_depth_matches_direct_integration_beyond_the_fixture() {
+    let mut worst = 0.0_f64;
+    let mut n = 0;
+    for &h in &[1.0, 7.0] {
+        for &kh in &[0.05, 0.7, 3.0, 10.0] {
+            let k = kh / h;
+            let g = FiniteDepthGreen::new(k, h).unwrap();
+            let k0 = g.wavenumber();
+            for &rr in &[0.01, 0.4, 1.5, 1.99, 2.01, 6.0] {
+                for &(zz, zzeta) in &[(-0.1, -0.05), (-0.3, -0.9), (-0.99, -0.97), (-0.5, -0.5)] {
+                    let (r, z, zeta) = (rr * h, zz * h, zzeta * h);
+                    let (pv, pires) = john_direct(k, h, k0, r, z, zeta);
+                    let r1 = (r * r + (z + zeta).powi(2)).sqrt();
+                    let got = g.eval(r, z, zeta).value;
+                    let pv_got = got.re + 1.0 / r1;
+                    // relative to the size of the terms the integral is made of (≥ 1/h)
+                    let scale = pv.abs().max(1.0 / h).max(pires.abs());
+                    let e = ((pv_got - pv).abs() / scale).max((got.im + pires).abs() / scale);
+                    if e > 1e-8 {
+                        println!("h={h} Kh={kh} R={r} z={z} ζ={zeta}: PV {pv_got} vs {pv}, Im {} vs {} ({e:.1e})", got.im, -pires);
+                    }
+                    worst = worst.max(e);
+                    n += 1;
+                }
+            }
+        }
+    }
+    println!(
+        "finite depth vs direct integration of John's integral, {n} points: worst {worst:.2e}"
+    );
+    assert!(worst < 5e-8, "{worst}");
+}
+
+#[test]
+fn shared_across_threads_gives_identical_results() {
+    use rayon::prelude::*;
+    let g = FiniteDepthGreen::new(0.4, 6.0).unwrap();
+    let pts: Vec<(f64, f64, f64)> = (0..200)
+        .map(|i| {
+            (
+                0.07 * i as f64,
+                -0.01 * (i % 50) as f64 - 0.01,
+                -0.02 * (i % 37) as f64 - 0.05,
+            )
+        })
+        .collect();
+    let serial: Vec<_> = pts.iter().map(|&(r, z, s)| g.eval(r, z, s)).collect();
+    let parallel: Vec<_> = pts
+        .par_iter()
+        .map(|&(r, z, s)| g.clone().eval(r, z, s))
+        .collect();
+    assert_eq!(serial, parallel);
+}

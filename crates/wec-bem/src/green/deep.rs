@@ -79,6 +79,13 @@ pub struct WaveIntegral {
     pub f_r: f64,
     /// `∂F/∂V = F + 1/√(R² + V²)`.
     pub f_v: f64,
+    /// The residue term `π e^{V} J0(R)` (its sign in `G` is set by the time convention:
+    /// `G_w = 2K [F − iπ e^V J0]` for `exp(+iωt)`).
+    pub residue: f64,
+    /// `∂/∂R [π e^{V} J0(R)] = −π e^{V} J1(R)`.
+    pub residue_r: f64,
+    /// `∂/∂V [π e^{V} J0(R)] = π e^{V} J0(R)`.
+    pub residue_v: f64,
 }
 
 /// Everything the fast evaluator computes at one point (shared with the finite-depth code).
@@ -299,10 +306,14 @@ pub fn wave_integral_quadrature(r: f64, v: f64) -> WaveIntegral {
     } else {
         quadrature_f(r, a, &Gl::new(16))
     };
+    let ea = (-a).exp();
     WaveIntegral {
         f,
         f_r,
         f_v: f + 1.0 / d,
+        residue: PI * ea * bessel_j0(r),
+        residue_r: -PI * ea * bessel_j1(r),
+        residue_v: PI * ea * bessel_j0(r),
     }
 }
 
@@ -453,8 +464,9 @@ pub(crate) fn eval_core_with(r: f64, v: f64, j0: f64, j1: f64) -> DeepEval {
     }
 }
 
-/// Fast evaluation of the dimensionless wave integral `F(R, V)` and its derivatives
-/// (module documentation: table + far-field expansion; error < 1e-8 of the natural scale).
+/// Fast evaluation of the dimensionless wave integral `F(R, V)`, its derivatives and the
+/// residue term `π e^V J0(R)` with its derivatives (module documentation: tables +
+/// far-field expansion; error ≲ 2e-8 of the function's local size).
 ///
 /// `R ≥ 0` (its absolute value is used), `V ≤ 0` (a positive `V` — a point above the free
 /// surface, typically from rounding at the waterline — is clamped to 0).
@@ -465,6 +477,9 @@ pub fn wave_integral(r: f64, v: f64) -> WaveIntegral {
         f: e.f,
         f_r: e.f_r,
         f_v: e.f_v,
+        residue: PI * e.ej0,
+        residue_r: -PI * e.ej1,
+        residue_v: PI * e.ej0,
     }
 }
 
