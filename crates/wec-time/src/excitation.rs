@@ -126,8 +126,8 @@ pub(crate) struct ExcitationSeries {
     /// Row-major `[(k + PAD) * n + d]` for `t = k h`, `k = −PAD ..= steps + PAD`.
     data: Vec<f64>,
     ramp: Option<f64>,
-    /// Lagrange weights at the half step.
-    mid: [f64; 8],
+    /// `f_e` at `t = (k + ½) h`, `k = 0 ..= steps`, from the interpolant.
+    half: Vec<f64>,
 }
 
 /// Lagrange weights of nodes `j = −3..=4` at the fractional position `theta`.
@@ -203,12 +203,25 @@ impl ExcitationSeries {
                 data[k * n + d] = s;
             }
         }
+        // Half-step values from the 8-point interpolant, once.
+        let w = lagrange8(0.5);
+        let mut half = vec![0.0; (steps + 1) * n];
+        for k in 0..=steps {
+            let k0 = k + PAD - 3;
+            for d in 0..n {
+                let mut s = 0.0;
+                for (j, wj) in w.iter().enumerate() {
+                    s += wj * data[(k0 + j) * n + d];
+                }
+                half[k * n + d] = s;
+            }
+        }
         ExcitationSeries {
             n,
             h,
             data,
+            half,
             ramp,
-            mid: lagrange8(0.5),
         }
     }
 
@@ -246,11 +259,14 @@ impl ExcitationSeries {
             }
             return;
         }
-        let w = if tau == 0.5 * self.h {
-            self.mid
-        } else {
-            lagrange8(tau / self.h)
-        };
+        if tau == 0.5 * self.h {
+            let base = step * n;
+            for d in 0..n {
+                out[d] = r * self.half[base + d];
+            }
+            return;
+        }
+        let w = lagrange8(tau / self.h);
         // Nodes step−3 ..= step+4 → indices (step − 3 + PAD) ..
         let k0 = step + PAD - 3;
         for d in 0..n {

@@ -260,12 +260,16 @@ impl Pto for LinearPto {
     }
     fn smooth_force(&self, _t: f64, x: &[f64], v: &[f64], _z: &[f64], force: &mut [f64]) {
         let n = force.len();
-        for (i, f) in force.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for j in 0..n {
-                s += self.damping[(i, j)] * v[j] + self.stiffness[(i, j)] * x[j];
+        // Column-major storage: entry (i, j) at i + j n.
+        let c = self.damping.as_slice();
+        let k = self.stiffness.as_slice();
+        force.iter_mut().for_each(|f| *f = 0.0);
+        for j in 0..n {
+            let (vj, xj) = (v[j], x[j]);
+            let (cj, kj) = (&c[j * n..(j + 1) * n], &k[j * n..(j + 1) * n]);
+            for i in 0..n {
+                force[i] -= cj[i] * vj + kj[i] * xj;
             }
-            *f = -s;
         }
     }
     fn linear_coefficients(&self) -> Option<(DMatrix<f64>, DMatrix<f64>)> {

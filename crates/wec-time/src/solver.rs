@@ -146,7 +146,8 @@ impl Default for SimulationConfig {
 struct ConvKernel {
     nw: usize,
     pairs: Vec<(usize, usize)>,
-    /// Per pair, weights `h w_k g(kh + ch)` for c = 0, ½, 1 interleaved: `[3k + c]`.
+    /// Per pair, weights `h w_k g(kh + ch)` for c = 0, ½, 1, one kernel of length `N + 1`
+    /// after the other: `[c (N + 1) + k]`.
     w: Vec<Vec<f64>>,
     /// `(h²/12) G'(ch) + (ch)³ G''(0)/6`, row-major n×n, for c = 0, ½, 1.
     corr: [Vec<f64>; 3],
@@ -158,6 +159,8 @@ struct SsKernel {
     /// (input DOF, output DOF, pole, state offset)
     blocks: Vec<(usize, usize, Pole, usize)>,
     order: usize,
+    /// Output matrix C (n × order, row-major).
+    c_out: Vec<f64>,
 }
 
 #[derive(Clone, Debug)]
@@ -381,9 +384,9 @@ impl Simulation {
                     .map(|&(i, j)| {
                         (0..3 * (nw + 1))
                             .map(|q| {
-                                let k = q / 3;
+                                let (c, k) = (q / (nw + 1), q % (nw + 1));
                                 let tw = if k == 0 || k == nw { 0.5 } else { 1.0 };
-                                dt * tw * g[q][(i, j)]
+                                dt * tw * g[3 * k + c][(i, j)]
                             })
                             .collect()
                     })
@@ -444,8 +447,22 @@ impl Simulation {
                     blocks.push((input, output, pole, off));
                     off += o;
                 }
+                let mut c_out = vec![0.0; n * off];
+                for &(_, out, pole, o) in &blocks {
+                    match pole {
+                        Pole::Real { r, .. } => c_out[out * off + o] = r,
+                        Pole::Pair { cr, ci, .. } => {
+                            c_out[out * off + o] = cr;
+                            c_out[out * off + o + 1] = ci;
+                        }
+                    }
+                }
                 (
-                    Radiation::StateSpace(SsKernel { blocks, order: off }),
+                    Radiation::StateSpace(SsKernel {
+                        blocks,
+                        order: off,
+                        c_out,
+                    }),
                     Some(ss),
                 )
             }
@@ -890,13 +907,16 @@ impl<'a> Runner<'a> {
                 }
             }
             Radiation::StateSpace(s) => {
-                self.mem.iter_mut().for_each(|q| *q = 0.0);
-                let zeta = &y[2 * n + m..];
-                for &(_, out, pole, off) in &s.blocks {
-                    self.mem[out] += match pole {
-                        Pole::Real { r, .. } => r * zeta[off],
-                        Pole::Pair { cr, ci, .. } => cr * zeta[off] + ci * zeta[off + 1],
-                    };
+                // mem = C ζ (dense n × r output matrix; sums in registers).
+                let r = s.order;
+                let zeta = &y[2 * n + m..2 * n + m + r];
+                for i in 0..n {
+                    let row = &s.c_out[i * r..(i + 1) * r];
+                    let mut acc = 0.0;
+                    for (cq, zq) in row.iter().zip(zeta) {
+                        acc += cq * zq;
+                    }
+                    self.mem[i] = acc;
                 }
             }
         }
@@ -1088,13 +1108,13 @@ impl<'a> Runner<'a> {
     }
 
     /// Advance from t_n to t_n + h (k[0] holds the derivative at the start).
-    fn advance(&mut self, y: &mut [f64], mode: &mut Contact) {
+    fn advance(&mut self, y: &mut Vec<f64>, mode: &mut Contact) {
         let h = self.sim.dt;
         let mut tau = 0.0;
         let mut first = true;
         let mut bufs = std::mem::take(&mut self.bufs);
-        let [ystart, yend, ytry, yhi] = &mut bufs;
-        ystart.copy_from_slice(y);
+        let [yend, ytry, yhi, _] = &mut bufs;
+        let ystart = y;
         let mut n_events = 0;
         loop {
             let sigma = h - tau;
@@ -1115,7 +1135,7 @@ impl<'a> Runner<'a> {
                         ),
                     ));
                 }
-                ystart.copy_from_slice(yend);
+                std::mem::swap(ystart, yend);
                 break;
             }
             // Detection at the end, or at the midpoint when the stages show an event.
@@ -1132,7 +1152,7 @@ impl<'a> Runner<'a> {
                 }
             }
             let Some((mut th_hi, mut f_hi)) = hi else {
-                ystart.copy_from_slice(yend);
+                std::mem::swap(ystart, yend);
                 break;
             };
             // Locate with the Illinois method on θ ∈ [0, θ_hi]; every trial re-integrates
@@ -1180,7 +1200,7 @@ impl<'a> Runner<'a> {
             n_events += 1;
             self.events += 1;
             tau += th_hi * sigma;
-            ystart.copy_from_slice(yhi);
+            std::mem::swap(ystart, yhi);
             let kind = match *mode {
                 Contact::Slip(_) => {
                     self.zero_stroke(ystart);
@@ -1213,7 +1233,6 @@ impl<'a> Runner<'a> {
         if *mode == Contact::Stick {
             self.zero_stroke(ystart);
         }
-        y.copy_from_slice(ystart);
         self.bufs = bufs;
     }
 
@@ -1394,29 +1413,37 @@ impl<'a> Runner<'a> {
     }
 }
 
-/// Three interleaved dot products `Σ_k w[3k + c] h[k]`, c = 0, 1, 2, with a fixed
-/// summation order (bit-reproducible).
+/// Three dot products `Σ_k w_c[k] h[k]`, c = 0, 1, 2 (kernels stored one after the other,
+/// each of length `h.len()`), four accumulators per kernel in a fixed summation order
+/// (vectorisable and bit-reproducible).
 #[inline]
 fn dot3(w: &[f64], hv: &[f64]) -> (f64, f64, f64) {
     let len = hv.len();
-    let mut a = [0.0f64; 6];
-    let mut k = 0;
-    while k + 2 <= len {
-        let h0 = hv[k];
-        let h1 = hv[k + 1];
-        let w0 = &w[3 * k..3 * k + 6];
-        a[0] += w0[0] * h0;
-        a[1] += w0[1] * h0;
-        a[2] += w0[2] * h0;
-        a[3] += w0[3] * h1;
-        a[4] += w0[4] * h1;
-        a[5] += w0[5] * h1;
-        k += 2;
+    let (w0, rest) = w.split_at(len);
+    let (w1, w2) = rest.split_at(len);
+    let mut a = [[0.0f64; 4]; 3];
+    let ch = hv.chunks_exact(4);
+    let tail = ch.remainder();
+    for (((x, p), q), r) in ch
+        .zip(w0.chunks_exact(4))
+        .zip(w1.chunks_exact(4))
+        .zip(w2.chunks_exact(4))
+    {
+        for l in 0..4 {
+            a[0][l] += p[l] * x[l];
+            a[1][l] += q[l] * x[l];
+            a[2][l] += r[l] * x[l];
+        }
     }
-    if k < len {
-        a[0] += w[3 * k] * hv[k];
-        a[1] += w[3 * k + 1] * hv[k];
-        a[2] += w[3 * k + 2] * hv[k];
+    let mut out = [0.0f64; 3];
+    let k0 = len - tail.len();
+    for c in 0..3 {
+        let mut s = (a[c][0] + a[c][1]) + (a[c][2] + a[c][3]);
+        let wc = &w[c * len..(c + 1) * len];
+        for (k, x) in tail.iter().enumerate() {
+            s += wc[k0 + k] * x;
+        }
+        out[c] = s;
     }
-    (a[0] + a[3], a[1] + a[4], a[2] + a[5])
+    (out[0], out[1], out[2])
 }
