@@ -1,9 +1,11 @@
 //! Hydrostatics and rigid-body mass of a floating body from its wetted-surface mesh.
 //!
 //! Volume integrals are turned into surface integrals by the divergence theorem over the
-//! closed surface "wetted surface + waterplane"; each vector field used has zero flux through
-//! the waterplane (z = 0, normal +z), so only the wetted panels contribute, integrated with the
-//! 3×3 Gauss rule (exact for the polynomials involved on flat panels). The stiffness matrix is
+//! closed surface "wetted surface + waterplane"; each vector field used is vertical,
+//! `F = (0, 0, F_z)` with `F_z = 0` on z = 0 (e.g. `∫ x dV = ∫ x z n_z dS`), so the waterplane
+//! and any vertical wall adds nothing — a body whose mesh lacks a vertical wall (the float of
+//! Exercise 3.3, whose hole is filled by body 2) still gets the right volume. Panels are
+//! integrated with the 3×3 Gauss rule (exact for these polynomials on flat panels). The stiffness matrix is
 //! the standard linear one (MODEL.md §2 and §6: `C33 = ρ g S_cs`, (3.9)), in the form used by
 //! WAMIT, with rotations about a reference point.
 
@@ -48,8 +50,11 @@ pub fn hydrostatics(panels: &[Panel]) -> Result<Hydrostatics, BemError> {
         for (q, w) in p.gauss_points(3) {
             let n = p.normal;
             let (x, y, z) = (q.x, q.y, q.z);
-            v += w * z * n.z;
-            first += w * Point::new(0.5 * x * x * n.x, 0.5 * y * y * n.y, 0.5 * z * z * n.z);
+            // Every volume integral uses a field F = (0, 0, F_z) with F_z = 0 on z = 0, so
+            // vertical walls missing from the mesh (e.g. where two bodies touch) add nothing.
+            let zn = w * z * n.z;
+            v += zn;
+            first += Point::new(x * zn, y * zn, 0.5 * z * zn);
             let a = -w * n.z;
             wp[0] += a;
             wp[1] += a * x;
@@ -57,12 +62,12 @@ pub fn hydrostatics(panels: &[Panel]) -> Result<Hydrostatics, BemError> {
             wp[3] += a * x * x;
             wp[4] += a * y * y;
             wp[5] += a * x * y;
-            vm[0] += w * x * x * x / 3.0 * n.x;
-            vm[1] += w * y * y * y / 3.0 * n.y;
-            vm[2] += w * z * z * z / 3.0 * n.z;
-            vm[3] += w * 0.5 * x * x * y * n.x;
-            vm[4] += w * 0.5 * x * x * z * n.x;
-            vm[5] += w * 0.5 * y * y * z * n.y;
+            vm[0] += x * x * zn;
+            vm[1] += y * y * zn;
+            vm[2] += z * z * zn / 3.0;
+            vm[3] += x * y * zn;
+            vm[4] += 0.5 * x * z * zn;
+            vm[5] += 0.5 * y * z * zn;
         }
     }
     if !(v > 0.0) {

@@ -17,8 +17,10 @@ pub mod green;
 pub mod hydrostatics;
 pub mod mesh;
 pub mod rankine;
+pub mod solver;
 pub mod symmetry;
 
 pub use error::BemError;
 pub use mesh::{Face, Mesh, Panel, Point};
+pub use solver::{solve, BemResults, Body, Problem, SolverOptions};
 pub use symmetry::{Symmetry, SymmetricMesh};

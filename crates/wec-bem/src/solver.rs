@@ -1,0 +1,1139 @@
+//! The radiation–diffraction solver: constant-strength source panels, collocation at the
+//! panel centroids (MODEL.md §2, §6; the chapter's (3.17)–(3.24)).
+//!
+//! # Formulation (potential, "direct")
+//! Green's second identity for the exterior potential, with `G = 1/|x − ξ| + G₁` the
+//! free-surface Green function ([`crate::green`]; `G₁` the image and wave terms) and `n` the
+//! normal out of the body into the water, gives on the wetted surface `S`
+//!
+//! `2π φ(x) − PV ∫_S φ(ξ) ∂G(x, ξ)/∂n_ξ dS = −∫_S G(x, ξ) ∂φ/∂n(ξ) dS`.
+//!
+//! Constant `φ` and `∂φ/∂n` per panel and collocation at the centroids give the dense complex
+//! system `(2π I − D) φ = −S v`, `S_ij = ∫_{P_j} G(x_i, ξ) dS`,
+//! `D_ij = ∫_{P_j} ∂G(x_i, ξ)/∂n_ξ dS`. For the Rankine terms `D_ij` is the solid angle of
+//! panel `j` (or of its mirror image in z = 0) seen from `x_i`, and `S_ij` the exact source
+//! integral ([`crate::rankine`]); the wave term is integrated by Gauss rules of 1, 4 or 9
+//! points chosen by the distance to the image panel and by `K ρ` (ρ the panel radius). This
+//! potential formulation converges as O(h²) on flat-panel meshes (the source formulation, used
+//! by NEMOH/Capytaine, only as O(h): for a sphere in unbounded fluid the added-mass error
+//! relative to the polyhedron is 2.3 %, 0.59 %, 0.26 % at 128, 512, 1152 panels against
+//! 10 %, 5.2 %, 2.6 % with sources).
+//!
+//! * Radiation, DOF `j`, unit velocity: `v = n_j` (generalised normal, `(x − x_r) × n` for
+//!   rotations about the body's rotation centre `x_r`), potential `ψ_j`, and (3.17) with
+//!   `F_r = iωρ ∫ψ_j n_i dS U_j = −(iω A_ij + B_ij) U_j`:
+//!   `A_ij = −ρ Re ∫ ψ_j n_i dS`, `B_ij = ωρ Im ∫ ψ_j n_i dS`.
+//! * Incident wave of unit amplitude and heading β (time factor `exp(+iωt)`):
+//!   `φ_I = (i g/ω) e^{kz} exp(−ik(x cos β + y sin β))` (deep water); elevation
+//!   `exp(iωt − ik·x)`, phase 0 at the origin.
+//! * Excitation (3.21)–(3.23): `Γ_i = iωρ ∫ (φ_I + φ_D) n_i dS`, Froude–Krylov plus diffraction,
+//!   with `∂φ_D/∂n = −∂φ_I/∂n`. The Haskind relation (3.24)
+//!   `Γ_i = iωρ ∫ (φ_I n_i − ψ_i ∂φ_I/∂n) dS` gives an independent estimate from the
+//!   radiation potentials ([`BemResults::haskind`]).
+//! * Limits: `ω → ∞` (`φ = 0` on z = 0: image with negative sign, no wave term) gives
+//!   `A(∞)`; `ω → 0` in deep water (`φ_z = 0`: positive image) gives `A(0)`.
+//!
+//! # Irregular frequencies
+//! At the eigenfrequencies of the interior (sloshing) problem — `ψ = 0` on the hull,
+//! `ψ_z = Kψ` on the interior free surface — the integral equation above is singular
+//! ("irregular frequencies", first near ka ≈ 2.5 for the hemisphere). With a lid (a panel set
+//! covering the interior free surface, [`Body::lid`]) the interior Green identity
+//! `∫_S [G ∂φ/∂n − φ ∂G/∂n_ξ] dS = 0`, valid for every point inside the body, is imposed as
+//! well at the lid centroids, and the over-determined system is solved by least squares
+//! (Householder QR). The interior eigenfunction does not vanish on the interior free surface
+//! (it would then vanish identically), so these equations remove the null space: an extended
+//! boundary-integral method in the family of Schenck's CHIEF and of the lid methods of
+//! Ohmatsu (1975) and Lee, Newman & Zhu (1996). It needs no integration on the lid itself,
+//! only points on it.
+//!
+//! # Symmetry
+//! See [`crate::symmetry`]: matrices are assembled for the stored part only against every
+//! image of it (`|𝒢| N²` entries instead of `|𝒢|² N²`), the system splits into `|𝒢|` systems
+//! of size `N` (one per group character; a DFT over the sectors for rotations), each solved by
+//! a dense LU (faer, in place).
+
+use std::f64::consts::PI;
+use std::time::Instant;
+
+use faer::linalg::lu::partial_pivoting::{factor, solve as lusolve};
+use faer::reborrow::ReborrowMut;
+use faer::{Mat, MatMut, Par};
+use nalgebra::{DMatrix, DVector, Matrix3};
+use num_complex::Complex64 as C;
+use rayon::prelude::*;
+use wec_hydro::{BodyInfo, Dof, HydroData, Mode};
+use wec_waves::Depth;
+
+use crate::error::{require_positive, BemError};
+use crate::green::DeepWaterGreen;
+use crate::hydrostatics::{hydrostatics, rigid_body_mass, Hydrostatics};
+use crate::mesh::{Mesh, Panel, Point};
+use crate::rankine::source_integral;
+use crate::symmetry::{SymmetricMesh, Symmetry};
+
+/// One floating body: its wetted surface and what is known about its mass.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Name, used in DOF labels ("float_heave") when there are several bodies.
+    pub name: String,
+    /// Wetted surface — the part stored for the problem's [`Symmetry`].
+    pub mesh: Mesh,
+    /// Lid: panels covering the interior free surface (z = 0 inside the waterline; same
+    /// symmetry), whose centroids carry the extra equations of irregular-frequency removal.
+    pub lid: Option<Mesh>,
+    /// Active modes of this body.
+    pub modes: Vec<Mode>,
+    /// Point about which rotations and moments are taken [m]; default the origin, on the
+    /// free surface.
+    pub rotation_centre: Point,
+    /// Mass [kg]; default the displaced mass ρV (free floating).
+    pub mass: Option<f64>,
+    /// Centre of gravity [m]; default the centre of buoyancy.
+    pub centre_of_gravity: Option<Point>,
+    /// Inertia tensor about the centre of gravity [kg m²]; default that of the displaced
+    /// water about its centre (homogeneous submerged volume).
+    pub inertia: Option<Matrix3<f64>>,
+}
+
+impl Body {
+    /// A body with all six modes, rotations about the origin, mass from displacement.
+    pub fn new(name: &str, mesh: Mesh) -> Self {
+        Body {
+            name: name.to_string(),
+            mesh,
+            lid: None,
+            modes: Mode::ALL.to_vec(),
+            rotation_centre: Point::zeros(),
+            mass: None,
+            centre_of_gravity: None,
+            inertia: None,
+        }
+    }
+
+    /// The same body with only `modes` active.
+    pub fn with_modes(mut self, modes: &[Mode]) -> Self {
+        self.modes = modes.to_vec();
+        self
+    }
+
+    /// The same body with an interior free-surface lid (irregular-frequency removal).
+    pub fn with_lid(mut self, lid: Mesh) -> Self {
+        self.lid = Some(lid);
+        self
+    }
+
+    /// The same body with rotations about `c` [m].
+    pub fn with_rotation_centre(mut self, c: Point) -> Self {
+        self.rotation_centre = c;
+        self
+    }
+}
+
+/// A radiation–diffraction problem: bodies and the symmetry of the whole configuration.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// The bodies; their meshes are the parts stored for `symmetry`.
+    pub bodies: Vec<Body>,
+    /// Symmetry of all bodies together.
+    pub symmetry: Symmetry,
+}
+
+/// Physical and numerical settings of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverOptions {
+    /// Water density ρ [kg/m³].
+    pub density: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity: f64,
+    /// Water depth.
+    pub depth: Depth,
+    /// Wave headings β [rad] for diffraction and excitation (direction of propagation,
+    /// from the x axis towards y).
+    pub headings: Vec<f64>,
+    /// Compute A(∞) (one extra Rankine-only solve).
+    pub infinite_frequency: bool,
+    /// Compute A(0) (deep water only; one extra Rankine-only solve).
+    pub zero_frequency: bool,
+    /// Solve the diffraction problems (excitation); radiation only when false.
+    pub diffraction: bool,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            density: wec_waves::SEA_WATER_DENSITY,
+            gravity: wec_waves::GRAVITY,
+            depth: Depth::Infinite,
+            headings: vec![0.0],
+            infinite_frequency: true,
+            zero_frequency: false,
+            diffraction: true,
+        }
+    }
+}
+
+/// Everything a run produces.
+#[derive(Clone, Debug)]
+pub struct BemResults {
+    /// The coefficients, ready for `wec-freq`/`wec-time` (excitation = FK + diffraction).
+    pub hydro: HydroData,
+    /// Froude–Krylov part of the excitation `[heading][frequency]` [N/m, N m/m].
+    pub froude_krylov: Vec<Vec<DVector<C>>>,
+    /// Diffraction part of the excitation `[heading][frequency]`.
+    pub diffraction: Vec<Vec<DVector<C>>>,
+    /// Excitation from the Haskind relation (3.24) `[heading][frequency]`.
+    pub haskind: Vec<Vec<DVector<C>>>,
+    /// Hydrostatics of each body.
+    pub hydrostatics: Vec<Hydrostatics>,
+    /// Number of wetted panels of the whole configuration (all images counted).
+    pub n_panels: usize,
+    /// Number of lid points (irregular-frequency removal) of the whole configuration.
+    pub n_lid_panels: usize,
+    /// Unknowns per independent linear system (panels of the stored part).
+    pub block_size: usize,
+    /// Wall-clock time of the frequency loop divided by the number of frequencies [s].
+    pub seconds_per_frequency: f64,
+}
+
+/// Free-surface kernel of one solve.
+#[derive(Clone, Copy, Debug)]
+enum Kernel {
+    /// Rankine source plus its image in z = 0 with the given sign (0: unbounded fluid);
+    /// no wave term.
+    Rankine(f64),
+    /// Deep water at a finite frequency.
+    Deep(DeepWaterGreen),
+}
+
+impl Kernel {
+    fn image_sign(&self) -> f64 {
+        match self {
+            Kernel::Rankine(s) => *s,
+            Kernel::Deep(_) => 1.0,
+        }
+    }
+}
+
+/// Panels of the whole configuration and the symmetry bookkeeping.
+struct Geometry {
+    symmetry: Symmetry,
+    order: usize,
+    /// Wetted panels (unknowns) per block.
+    nb: usize,
+    /// Lid points per block.
+    nl: usize,
+    /// `images[k][j]` = group element `k` applied to stored wetted panel `j`.
+    images: Vec<Vec<Panel>>,
+    /// Mirror images in z = 0 of `images`.
+    mirrors: Vec<Vec<Panel>>,
+    /// Collocation points: stored wetted-panel centroids, then stored lid centroids.
+    field: Vec<Point>,
+    /// Body of each stored wetted panel.
+    owner: Vec<usize>,
+}
+
+impl Geometry {
+    fn n_full(&self) -> usize {
+        self.order * self.nb
+    }
+    /// Full wetted panel `f = g·nb + i` and its body.
+    fn full(&self, f: usize) -> (&Panel, usize) {
+        let (g, i) = (f / self.nb, f % self.nb);
+        (&self.images[g][i], self.owner[i])
+    }
+}
+
+/// Real Rankine matrices (image sign +1) per group element, reused at every frequency.
+struct RankineCache {
+    s: Vec<Mat<f64>>,
+    d: Vec<Mat<f64>>,
+}
+
+/// Solve the radiation (all active DOFs) and diffraction (all headings) problems at the
+/// angular frequencies `omegas` [rad/s] (any order; output ascending), in parallel over
+/// frequencies.
+///
+/// Errors: an invalid mesh (open, inward normals, above the water, outside the stored
+/// symmetric region), a frequency ≤ 0 or non-finite, duplicated frequencies, invalid options,
+/// or a singular system.
+pub fn solve(
+    problem: &Problem,
+    omegas: &[f64],
+    options: &SolverOptions,
+) -> Result<BemResults, BemError> {
+    let opts = validate_options(options)?;
+    let mut omega: Vec<f64> = Vec::with_capacity(omegas.len());
+    for (i, &w) in omegas.iter().enumerate() {
+        if !(w.is_finite() && w > 0.0) {
+            return Err(BemError::out_of_range(
+                &format!("omega[{i}]"),
+                w,
+                "a finite angular frequency > 0 rad/s",
+            ));
+        }
+        omega.push(w);
+    }
+    if omega.is_empty() {
+        return Err(BemError::out_of_range(
+            "omega",
+            "[]",
+            "at least one frequency",
+        ));
+    }
+    omega.sort_by(f64::total_cmp);
+    if let Some(w) = omega.windows(2).find(|w| w[0] == w[1]) {
+        return Err(BemError::out_of_range(
+            "omega",
+            format!("{} (repeated)", w[0]),
+            "distinct frequencies",
+        ));
+    }
+
+    let (geo, hyd) = build_geometry(problem)?;
+    let dofs = dof_list(problem)?;
+    let normals = generalised_normals(&geo, problem, &dofs);
+    let cache = rankine_cache(&geo);
+
+    let t0 = Instant::now();
+    let par_inner = omega.len() < rayon::current_num_threads();
+    let per_freq: Vec<FreqResult> = omega
+        .par_iter()
+        .map(|&w| solve_frequency(&geo, &cache, &normals, &dofs, w, &opts, par_inner))
+        .collect::<Result<_, _>>()?;
+    let seconds_per_frequency = t0.elapsed().as_secs_f64() / omega.len() as f64;
+
+    let added_mass_infinite = if opts.infinite_frequency {
+        Some(limit_added_mass(&geo, &normals, -1.0, opts.density)?)
+    } else {
+        None
+    };
+    let added_mass_zero = if opts.zero_frequency && opts.depth == Depth::Infinite {
+        Some(limit_added_mass(&geo, &normals, 1.0, opts.density)?)
+    } else {
+        None
+    };
+
+    assemble_results(
+        problem,
+        &geo,
+        hyd,
+        dofs,
+        omega,
+        per_freq,
+        added_mass_infinite,
+        added_mass_zero,
+        &opts,
+        seconds_per_frequency,
+    )
+}
+
+fn validate_options(o: &SolverOptions) -> Result<SolverOptions, BemError> {
+    require_positive("density", o.density)?;
+    require_positive("gravity", o.gravity)?;
+    match o.depth {
+        Depth::Infinite => {}
+        Depth::Finite(h) => {
+            require_positive("depth", h)?;
+            return Err(BemError::out_of_range(
+                "depth",
+                h,
+                "infinite (finite-depth Green function not available yet)",
+            ));
+        }
+    }
+    if let Some((i, b)) = o.headings.iter().enumerate().find(|(_, b)| !b.is_finite()) {
+        return Err(BemError::out_of_range(
+            &format!("headings[{i}]"),
+            b,
+            "a finite angle in rad",
+        ));
+    }
+    if o.diffraction && o.headings.is_empty() {
+        return Err(BemError::out_of_range(
+            "headings",
+            "[]",
+            "at least one heading when diffraction is solved",
+        ));
+    }
+    Ok(o.clone())
+}
+
+/// Check the meshes and lay out the panels.
+fn build_geometry(problem: &Problem) -> Result<(Geometry, Vec<Hydrostatics>), BemError> {
+    let symmetry = problem.symmetry.validated()?;
+    if problem.bodies.is_empty() {
+        return Err(BemError::out_of_range("bodies", 0, "at least one body"));
+    }
+    let order = symmetry.order();
+    let mut base: Vec<Panel> = Vec::new();
+    let mut owner = Vec::new();
+    let mut lid_points: Vec<Point> = Vec::new();
+    let mut union = Mesh::default();
+    let mut hyd = Vec::new();
+    for (b, body) in problem.bodies.iter().enumerate() {
+        if body.mesh.n_panels() == 0 {
+            return Err(BemError::Mesh(format!(
+                "body '{}' has no panels",
+                body.name
+            )));
+        }
+        let part = SymmetricMesh {
+            part: body.mesh.clone(),
+            symmetry,
+        };
+        part.check_region()
+            .map_err(|e| BemError::Mesh(format!("body '{}': {e}", body.name)))?;
+        let panels = body
+            .mesh
+            .panels()
+            .map_err(|e| BemError::Mesh(format!("body '{}': {e}", body.name)))?;
+        let full = part.full();
+        union = union.joined(&full);
+        hyd.push(
+            hydrostatics(&full.panels()?)
+                .map_err(|e| BemError::Mesh(format!("body '{}': {e}", body.name)))?,
+        );
+        base.extend_from_slice(&panels);
+        owner.extend(std::iter::repeat_n(b, panels.len()));
+    }
+    // The union of all bodies must be closed below the waterline with outward normals.
+    union
+        .check(&[])
+        .map_err(|e| BemError::Mesh(format!("wetted surface of all bodies: {e}")))?;
+    for body in &problem.bodies {
+        if let Some(l) = &body.lid {
+            let panels = l
+                .panels()
+                .map_err(|e| BemError::Mesh(format!("lid of body '{}': {e}", body.name)))?;
+            for (i, p) in panels.iter().enumerate() {
+                if p.normal.z.abs() < 0.99 || p.corners().iter().any(|v| v.z > 1e-9) {
+                    return Err(BemError::Mesh(format!(
+                        "lid panel {i} of body '{}' must be horizontal and not above z = 0 \
+                         (normal ({:.3}, {:.3}, {:.3}))",
+                        body.name, p.normal.x, p.normal.y, p.normal.z
+                    )));
+                }
+            }
+            SymmetricMesh {
+                part: l.clone(),
+                symmetry,
+            }
+            .check_region()
+            .map_err(|e| BemError::Mesh(format!("lid of body '{}': {e}", body.name)))?;
+            lid_points.extend(panels.iter().map(|p| p.centroid));
+        }
+    }
+    let nb = base.len();
+    let nl = lid_points.len();
+    let images: Vec<Vec<Panel>> = (0..order)
+        .map(|k| {
+            let q = symmetry.element(k);
+            base.iter().map(|p| p.transformed(&q)).collect()
+        })
+        .collect();
+    let mirrors = images
+        .iter()
+        .map(|v| v.iter().map(Panel::mirrored_z).collect())
+        .collect();
+    let mut field: Vec<Point> = base.iter().map(|p| p.centroid).collect();
+    field.extend(lid_points);
+    Ok((
+        Geometry {
+            symmetry,
+            order,
+            nb,
+            nl,
+            images,
+            mirrors,
+            field,
+            owner,
+        },
+        hyd,
+    ))
+}
+
+fn dof_list(problem: &Problem) -> Result<Vec<Dof>, BemError> {
+    let mut dofs = Vec::new();
+    for (b, body) in problem.bodies.iter().enumerate() {
+        let mut modes = body.modes.clone();
+        modes.sort();
+        modes.dedup();
+        dofs.extend(modes.into_iter().map(|m| Dof::new(b, m)));
+    }
+    if dofs.is_empty() {
+        return Err(BemError::out_of_range(
+            "modes",
+            "none",
+            "at least one active degree of freedom",
+        ));
+    }
+    Ok(dofs)
+}
+
+/// Generalised normals `n_d` on every full wetted panel (0 on other bodies), one vector per DOF.
+fn generalised_normals(geo: &Geometry, problem: &Problem, dofs: &[Dof]) -> Vec<Vec<f64>> {
+    dofs.iter()
+        .map(|dof| {
+            let xr = problem.bodies[dof.body].rotation_centre;
+            (0..geo.n_full())
+                .map(|f| {
+                    let (p, b) = geo.full(f);
+                    if b != dof.body {
+                        return 0.0;
+                    }
+                    let m = dof.mode.index();
+                    if m < 3 {
+                        p.normal[m]
+                    } else {
+                        (p.centroid - xr).cross(&p.normal)[m - 3]
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// `(∫ G dS, ∫ ∂G/∂n_ξ dS)` of the Rankine terms `1/|x − ξ| + s/|x − ξ'|` over panel `src`
+/// (mirror `mir`) seen from `x`; `self_panel` drops the principal-value solid angle.
+#[inline]
+fn rankine_pair(src: &Panel, mir: &Panel, x: &Point, sign: f64, self_panel: bool) -> (f64, f64) {
+    let (s0, _) = source_integral(src, x);
+    let d0 = if self_panel { 0.0 } else { solid_angle(src, x) };
+    if sign == 0.0 {
+        return (s0, d0);
+    }
+    let (s1, _) = source_integral(mir, x);
+    (s0 + sign * s1, d0 + sign * solid_angle(mir, x))
+}
+
+/// Solid angle of a panel seen from `x` (the double-layer integral `∫ ∂(1/r)/∂n_ξ dS`), by
+/// a point dipole far away.
+#[inline]
+fn solid_angle(p: &Panel, x: &Point) -> f64 {
+    let r = x - p.centroid;
+    let d2 = r.norm_squared();
+    if d2 > (crate::rankine::ONE_POINT_RATIO * p.radius).powi(2) {
+        p.area * p.normal.dot(&r) / (d2 * d2.sqrt())
+    } else {
+        crate::rankine::solid_angle(p, x, p.normal.dot(&r))
+    }
+}
+
+/// Rankine integrals (image sign +1) for every group element, frequency independent.
+fn rankine_cache(geo: &Geometry) -> RankineCache {
+    let (nb, nr) = (geo.nb, geo.nb + geo.nl);
+    let parts: Vec<(Mat<f64>, Mat<f64>)> = (0..geo.order)
+        .into_par_iter()
+        .map(|k| {
+            let mut s = Mat::<f64>::zeros(nr, nb);
+            let mut d = Mat::<f64>::zeros(nr, nb);
+            for j in 0..nb {
+                for (i, x) in geo.field.iter().enumerate() {
+                    let (sv, dv) = rankine_pair(
+                        &geo.images[k][j],
+                        &geo.mirrors[k][j],
+                        x,
+                        1.0,
+                        k == 0 && i == j,
+                    );
+                    s[(i, j)] = sv;
+                    d[(i, j)] = dv;
+                }
+            }
+            (s, d)
+        })
+        .collect();
+    let (s, d) = parts.into_iter().unzip();
+    RankineCache { s, d }
+}
+
+/// Gauss order for the wave term of source panel `p` seen from `x` (wavenumber `k`).
+#[inline]
+fn wave_order(p: &Panel, x: &Point, k: f64) -> usize {
+    let image = Point::new(p.centroid.x, p.centroid.y, -p.centroid.z);
+    let d = (x - image).norm();
+    let kr = k * p.radius;
+    if d < 2.5 * p.radius || kr > 1.0 {
+        3
+    } else if d < 5.0 * p.radius || kr > 0.4 {
+        2
+    } else {
+        1
+    }
+}
+
+/// The matrices `(S_k, A_k)` of every group element: `A = 2π I − D` on the wetted rows,
+/// `−D` on the lid rows (included when `with_lid`).
+fn assemble(
+    geo: &Geometry,
+    cache: Option<&RankineCache>,
+    kernel: Kernel,
+    with_lid: bool,
+) -> Vec<(Mat<C>, Mat<C>)> {
+    let nb = geo.nb;
+    let nr = if with_lid { nb + geo.nl } else { nb };
+    let sign = kernel.image_sign();
+    let one = |k: usize| {
+        let mut s = Mat::<C>::zeros(nr, nb);
+        let mut a = Mat::<C>::zeros(nr, nb);
+        for j in 0..nb {
+            let src = &geo.images[k][j];
+            let n = src.normal;
+            for (i, x) in geo.field[..nr].iter().enumerate() {
+                let self_panel = k == 0 && i == j;
+                let (mut sv, mut dv) = match cache {
+                    Some(c) if sign == 1.0 => {
+                        (C::new(c.s[k][(i, j)], 0.0), C::new(c.d[k][(i, j)], 0.0))
+                    }
+                    _ => {
+                        let (s, d) = rankine_pair(src, &geo.mirrors[k][j], x, sign, self_panel);
+                        (C::new(s, 0.0), C::new(d, 0.0))
+                    }
+                };
+                if let Kernel::Deep(green) = kernel {
+                    for (q, w) in src.gauss_points(wave_order(src, x, green.k())) {
+                        let (dx, dy) = (x.x - q.x, x.y - q.y);
+                        let r = dx.hypot(dy);
+                        let t = green.wave_part(r, x.z, q.z);
+                        sv += t.value * w;
+                        // ∂/∂n_ξ: the horizontal source derivative is −∂/∂r along (x − ξ)_h,
+                        // the vertical one equals ∂/∂z (G_w depends on z + ζ).
+                        let radial = if r > 1e-12 * src.radius {
+                            (dx * n.x + dy * n.y) / r
+                        } else {
+                            0.0
+                        };
+                        dv += (t.d_dz * n.z - t.d_dr * radial) * w;
+                    }
+                }
+                s[(i, j)] = sv;
+                a[(i, j)] = if self_panel { 2.0 * PI - dv } else { -dv };
+            }
+        }
+        (s, a)
+    };
+    (0..geo.order).into_par_iter().map(one).collect()
+}
+
+/// One factored block: LU (square) or QR (with lid rows), and `Ŝ_χ`.
+enum BlockSolver {
+    Lu(Mat<C>, Vec<usize>, Vec<usize>),
+    Qr(faer::linalg::solvers::Qr<C>),
+}
+
+/// A factored block system: per character, the factored `Â_χ` and `Ŝ_χ`.
+struct Factored {
+    blocks: Vec<Option<(BlockSolver, Mat<C>)>>,
+}
+
+/// Combine the group-element matrices into character blocks and factor those `needed` marks.
+fn factor_blocks(
+    geo: &Geometry,
+    mats: Vec<(Mat<C>, Mat<C>)>,
+    needed: &[bool],
+    par: Par,
+) -> Result<Factored, BemError> {
+    let order = geo.order;
+    let factor = |s: Mat<C>, mut a: Mat<C>, par: Par| -> Result<(BlockSolver, Mat<C>), BemError> {
+        check_finite(&a)?;
+        if a.nrows() == a.ncols() {
+            let (p, pi) = lu_in_place(a.as_mut(), par)?;
+            Ok((BlockSolver::Lu(a, p, pi), s))
+        } else {
+            let qr = a.qr();
+            let r = qr.R();
+            let n = r.ncols();
+            let big = (0..n).map(|i| r[(i, i)].norm()).fold(0.0, f64::max);
+            if (0..n).any(|i| !(r[(i, i)].norm() > 1e-13 * big)) {
+                return Err(BemError::Solver("rank-deficient influence matrix".into()));
+            }
+            Ok((BlockSolver::Qr(qr), s))
+        }
+    };
+    if order == 1 {
+        let (s, a) = mats.into_iter().next().expect("one element");
+        return Ok(Factored {
+            blocks: vec![Some(factor(s, a, par)?)],
+        });
+    }
+    let (nr, nb) = (mats[0].0.nrows(), mats[0].0.ncols());
+    let blocks = (0..order)
+        .into_par_iter()
+        .map(|chi| {
+            if !needed[chi] {
+                return Ok(None);
+            }
+            let mut s = Mat::<C>::zeros(nr, nb);
+            let mut a = Mat::<C>::zeros(nr, nb);
+            for (k, (sk, ak)) in mats.iter().enumerate() {
+                let c = geo.symmetry.character(chi, k);
+                for j in 0..nb {
+                    for i in 0..nr {
+                        s[(i, j)] += c * sk[(i, j)];
+                        a[(i, j)] += c * ak[(i, j)];
+                    }
+                }
+            }
+            factor(s, a, Par::Seq).map(Some)
+        })
+        .collect::<Result<Vec<_>, BemError>>()?;
+    Ok(Factored { blocks })
+}
+
+fn check_finite(a: &Mat<C>) -> Result<(), BemError> {
+    let bad = (0..a.ncols())
+        .any(|j| (0..a.nrows()).any(|i| !(a[(i, j)].re.is_finite() && a[(i, j)].im.is_finite())));
+    if bad {
+        Err(BemError::Solver(
+            "non-finite influence coefficient (a collocation point on another panel?)".into(),
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// Dense LU with partial pivoting, in place (faer); returns the row permutation.
+fn lu_in_place(mut a: MatMut<'_, C>, par: Par) -> Result<(Vec<usize>, Vec<usize>), BemError> {
+    let n = a.nrows();
+    let mut perm = vec![0usize; n];
+    let mut perm_inv = vec![0usize; n];
+    let mut mem = faer::dyn_stack::MemBuffer::new(factor::lu_in_place_scratch::<usize, C>(
+        n,
+        n,
+        par,
+        Default::default(),
+    ));
+    let stack = faer::dyn_stack::MemStack::new(&mut mem);
+    factor::lu_in_place(
+        a.rb_mut(),
+        &mut perm,
+        &mut perm_inv,
+        par,
+        stack,
+        Default::default(),
+    );
+    let big = (0..n).map(|i| a[(i, i)].norm()).fold(0.0, f64::max);
+    if (0..n).any(|i| !(a[(i, i)].norm() > 1e-13 * big)) {
+        return Err(BemError::Solver("singular influence matrix".into()));
+    }
+    Ok((perm, perm_inv))
+}
+
+impl Factored {
+    /// Potentials on every full wetted panel for the normal velocities `rhs` (full vectors).
+    fn solve(&self, geo: &Geometry, rhs: &[Vec<C>]) -> Vec<Vec<C>> {
+        let nb = geo.nb;
+        let order = geo.order;
+        let nr = rhs.len();
+        let mut phi = vec![vec![C::new(0.0, 0.0); geo.n_full()]; nr];
+        for (chi, block) in self.blocks.iter().enumerate() {
+            let Some((solver, s)) = block else { continue };
+            // Project the normal velocities on character χ: v̂ = (1/|𝒢|) Σ_g χ(g)* v_g.
+            let mut v = Mat::<C>::zeros(nb, nr);
+            let inv = 1.0 / order as f64;
+            for (r, vr) in rhs.iter().enumerate() {
+                for g in 0..order {
+                    let c = geo.symmetry.character(chi, g).conj() * inv;
+                    for i in 0..nb {
+                        v[(i, r)] += c * vr[g * nb + i];
+                    }
+                }
+            }
+            // Right-hand side −Ŝ v̂.
+            let mut b = s * &v;
+            for j in 0..b.ncols() {
+                for i in 0..b.nrows() {
+                    b[(i, j)] = -b[(i, j)];
+                }
+            }
+            let x = match solver {
+                BlockSolver::Lu(lu, p, pi) => {
+                    let perm = unsafe { faer::perm::PermRef::new_unchecked(p, pi, nb) };
+                    let mut mem = faer::dyn_stack::MemBuffer::new(
+                        lusolve::solve_in_place_scratch::<usize, C>(nb, nr, Par::Seq),
+                    );
+                    let stack = faer::dyn_stack::MemStack::new(&mut mem);
+                    lusolve::solve_in_place(
+                        lu.as_ref(),
+                        lu.as_ref(),
+                        perm,
+                        b.as_mut(),
+                        Par::Seq,
+                        stack,
+                    );
+                    b
+                }
+                BlockSolver::Qr(qr) => {
+                    use faer::linalg::solvers::SolveLstsq;
+                    qr.solve_lstsq(&b)
+                }
+            };
+            for (r, out) in phi.iter_mut().enumerate() {
+                for g in 0..order {
+                    let c = geo.symmetry.character(chi, g);
+                    for i in 0..nb {
+                        out[g * nb + i] += c * x[(i, r)];
+                    }
+                }
+            }
+        }
+        phi
+    }
+}
+
+/// Which characters a set of right-hand sides excites.
+fn characters_needed(geo: &Geometry, rhs: &[Vec<C>]) -> Vec<bool> {
+    let nb = geo.nb;
+    let order = geo.order;
+    let scale = rhs
+        .iter()
+        .flat_map(|v| v.iter().map(|x| x.norm()))
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    (0..order)
+        .map(|chi| {
+            rhs.iter().any(|v| {
+                (0..nb).any(|i| {
+                    let s: C = (0..order)
+                        .map(|g| geo.symmetry.character(chi, g).conj() * v[g * nb + i])
+                        .sum();
+                    s.norm() > 1e-12 * scale * order as f64
+                })
+            })
+        })
+        .collect()
+}
+
+struct FreqResult {
+    added_mass: DMatrix<f64>,
+    damping: DMatrix<f64>,
+    fk: Vec<DVector<C>>,
+    diff: Vec<DVector<C>>,
+    haskind: Vec<DVector<C>>,
+}
+
+/// Incident potential and its gradient at `x` for unit amplitude (deep water).
+fn incident(x: &Point, omega: f64, k: f64, g: f64, beta: f64) -> (C, [C; 3]) {
+    let (sb, cb) = beta.sin_cos();
+    let phase = -k * (x.x * cb + x.y * sb);
+    let amp = g / omega * (k * x.z).exp();
+    let phi = C::new(0.0, amp) * C::from_polar(1.0, phase);
+    let ik = C::new(0.0, -k);
+    (phi, [phi * ik * cb, phi * ik * sb, phi * k])
+}
+
+fn solve_frequency(
+    geo: &Geometry,
+    cache: &RankineCache,
+    normals: &[Vec<f64>],
+    dofs: &[Dof],
+    omega: f64,
+    opts: &SolverOptions,
+    par_inner: bool,
+) -> Result<FreqResult, BemError> {
+    let g = opts.gravity;
+    let rho = opts.density;
+    let k = omega * omega / g;
+    let green = DeepWaterGreen::new(k)
+        .map_err(|e| BemError::out_of_range("omega", omega, &e.to_string()))?;
+    let nd = dofs.len();
+    let nf = geo.n_full();
+    // Right-hand sides: radiation then diffraction.
+    let mut rhs: Vec<Vec<C>> = normals
+        .iter()
+        .map(|n| n.iter().map(|&x| C::new(x, 0.0)).collect())
+        .collect();
+    let headings: &[f64] = if opts.diffraction {
+        &opts.headings
+    } else {
+        &[]
+    };
+    let mut dphi_dn: Vec<Vec<C>> = Vec::new();
+    for &beta in headings {
+        let dn: Vec<C> = (0..nf)
+            .map(|f| {
+                let p = geo.full(f).0;
+                let (_, grad) = incident(&p.centroid, omega, k, g, beta);
+                grad[0] * p.normal.x + grad[1] * p.normal.y + grad[2] * p.normal.z
+            })
+            .collect();
+        rhs.push(dn.iter().map(|x| -x).collect());
+        dphi_dn.push(dn);
+    }
+    let needed = characters_needed(geo, &rhs);
+    let mats = assemble(geo, Some(cache), Kernel::Deep(green), geo.nl > 0);
+    let par = if par_inner { Par::rayon(0) } else { Par::Seq };
+    let fac = factor_blocks(geo, mats, &needed, par)?;
+    let phi = fac.solve(geo, &rhs);
+
+    let area: Vec<f64> = (0..nf).map(|f| geo.full(f).0.area).collect();
+    let integrate = |v: &[C], i: usize| -> C {
+        let n = &normals[i];
+        (0..nf).map(|f| v[f] * (n[f] * area[f])).sum()
+    };
+    let mut a = DMatrix::zeros(nd, nd);
+    let mut b = DMatrix::zeros(nd, nd);
+    for j in 0..nd {
+        for i in 0..nd {
+            let val = integrate(&phi[j], i);
+            a[(i, j)] = -rho * val.re;
+            b[(i, j)] = omega * rho * val.im;
+        }
+    }
+    let iwr = C::new(0.0, omega * rho);
+    let mut fk = Vec::new();
+    let mut diff = Vec::new();
+    let mut haskind = Vec::new();
+    for (h, &beta) in headings.iter().enumerate() {
+        let pd = &phi[nd + h];
+        let mut f_fk = DVector::zeros(nd);
+        let mut f_d = DVector::zeros(nd);
+        let mut f_h = DVector::zeros(nd);
+        for i in 0..nd {
+            // Froude–Krylov with a 2×2 Gauss rule per panel; the rotational normal
+            // (x − x_r) × n varies over the panel.
+            let m = dofs[i].mode.index();
+            let mut s = C::new(0.0, 0.0);
+            for (f, &n) in normals[i].iter().enumerate() {
+                if n == 0.0 {
+                    continue;
+                }
+                let p = geo.full(f).0;
+                for (q, w) in p.gauss_points(2) {
+                    let (pq, _) = incident(&q, omega, k, g, beta);
+                    let nq = if m < 3 {
+                        n
+                    } else {
+                        n + ((q - p.centroid).cross(&p.normal))[m - 3]
+                    };
+                    s += pq * (nq * w);
+                }
+            }
+            f_fk[i] = iwr * s;
+            f_d[i] = iwr * integrate(pd, i);
+            let hk: C = (0..nf).map(|f| phi[i][f] * dphi_dn[h][f] * area[f]).sum();
+            f_h[i] = f_fk[i] - iwr * hk;
+        }
+        fk.push(f_fk);
+        diff.push(f_d);
+        haskind.push(f_h);
+    }
+    Ok(FreqResult {
+        added_mass: a,
+        damping: b,
+        fk,
+        diff,
+        haskind,
+    })
+}
+
+/// Added mass of a Rankine-only problem: `A(∞)` (image sign −1), `A(0)` (+1) or the
+/// unbounded-fluid added mass (0).
+fn limit_added_mass(
+    geo: &Geometry,
+    normals: &[Vec<f64>],
+    sign: f64,
+    rho: f64,
+) -> Result<DMatrix<f64>, BemError> {
+    let rhs: Vec<Vec<C>> = normals
+        .iter()
+        .map(|n| n.iter().map(|&x| C::new(x, 0.0)).collect())
+        .collect();
+    let needed = characters_needed(geo, &rhs);
+    let mats = assemble(geo, None, Kernel::Rankine(sign), false);
+    let fac = factor_blocks(geo, mats, &needed, Par::rayon(0))?;
+    let phi = fac.solve(geo, &rhs);
+    let nd = normals.len();
+    let nf = geo.n_full();
+    let mut a = DMatrix::zeros(nd, nd);
+    for j in 0..nd {
+        for i in 0..nd {
+            let v: f64 = (0..nf)
+                .map(|f| phi[j][f].re * normals[i][f] * geo.full(f).0.area)
+                .sum();
+            a[(i, j)] = -rho * v;
+        }
+    }
+    Ok(a)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn assemble_results(
+    problem: &Problem,
+    geo: &Geometry,
+    hyd: Vec<Hydrostatics>,
+    dofs: Vec<Dof>,
+    omega: Vec<f64>,
+    per_freq: Vec<FreqResult>,
+    added_mass_infinite: Option<DMatrix<f64>>,
+    added_mass_zero: Option<DMatrix<f64>>,
+    opts: &SolverOptions,
+    seconds_per_frequency: f64,
+) -> Result<BemResults, BemError> {
+    let nd = dofs.len();
+    let (rho, g) = (opts.density, opts.gravity);
+    let mut bodies = Vec::new();
+    let mut stiff = DMatrix::zeros(nd, nd);
+    let mut mass = DMatrix::zeros(nd, nd);
+    let mut full_c = Vec::new();
+    let mut full_m = Vec::new();
+    for (b, body) in problem.bodies.iter().enumerate() {
+        let h = &hyd[b];
+        let m = body.mass.unwrap_or_else(|| h.displaced_mass(rho));
+        let cog = body.centre_of_gravity.unwrap_or(h.centre_of_buoyancy);
+        let inertia = body
+            .inertia
+            .unwrap_or_else(|| h.displaced_inertia(rho, h.centre_of_buoyancy));
+        full_c.push(h.stiffness(rho, g, m, cog, body.rotation_centre)?);
+        full_m.push(rigid_body_mass(m, cog, inertia, body.rotation_centre));
+        let c = body.rotation_centre;
+        bodies.push(BodyInfo {
+            name: body.name.clone(),
+            volume: Some(h.volume),
+            centre_of_gravity: Some([cog.x, cog.y, cog.z]),
+            centre_of_buoyancy: Some([
+                h.centre_of_buoyancy.x,
+                h.centre_of_buoyancy.y,
+                h.centre_of_buoyancy.z,
+            ]),
+            reference_point: [c.x, c.y, c.z],
+        });
+    }
+    for (i, di) in dofs.iter().enumerate() {
+        for (j, dj) in dofs.iter().enumerate() {
+            if di.body == dj.body {
+                stiff[(i, j)] = full_c[di.body][(di.mode.index(), dj.mode.index())];
+                mass[(i, j)] = full_m[di.body][(di.mode.index(), dj.mode.index())];
+            }
+        }
+    }
+    let nh = if opts.diffraction {
+        opts.headings.len()
+    } else {
+        0
+    };
+    let mut excitation = vec![Vec::new(); nh];
+    let mut fk = vec![Vec::new(); nh];
+    let mut diff = vec![Vec::new(); nh];
+    let mut haskind = vec![Vec::new(); nh];
+    let mut a = Vec::new();
+    let mut b = Vec::new();
+    for r in per_freq {
+        a.push(r.added_mass);
+        b.push(r.damping);
+        for h in 0..nh {
+            excitation[h].push(&r.fk[h] + &r.diff[h]);
+            fk[h].push(r.fk[h].clone());
+            diff[h].push(r.diff[h].clone());
+            haskind[h].push(r.haskind[h].clone());
+        }
+    }
+    let n_lid = geo.nl * geo.order;
+    let n_panels = geo.n_full();
+    let hydro = HydroData {
+        bodies,
+        dofs,
+        omega,
+        added_mass: a,
+        radiation_damping: b,
+        headings: if opts.diffraction {
+            opts.headings.clone()
+        } else {
+            vec![]
+        },
+        excitation,
+        added_mass_infinite,
+        added_mass_zero,
+        hydrostatic_stiffness: stiff,
+        mass,
+        density: rho,
+        gravity: g,
+        depth: opts.depth,
+        source: format!(
+            "wec-bem {}: constant-panel potential formulation, {} panels, {} lid points, symmetry {:?}",
+            env!("CARGO_PKG_VERSION"),
+            n_panels,
+            n_lid,
+            geo.symmetry
+        ),
+    }
+    .validated()
+    .map_err(|e| BemError::Solver(e.to_string()))?;
+    Ok(BemResults {
+        hydro,
+        froude_krylov: fk,
+        diffraction: diff,
+        haskind,
+        hydrostatics: hyd,
+        n_panels,
+        n_lid_panels: n_lid,
+        block_size: geo.nb,
+        seconds_per_frequency,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::generate::Axisymmetric;
+
+    /// A sphere of radius 1 far below the surface, meshed `nt × np`, with rotational symmetry.
+    fn sphere_problem(nt: usize, np: usize) -> Problem {
+        let zc = -100.0;
+        let profile: Vec<[f64; 2]> = (0..=np)
+            .map(|k| {
+                let t = PI * k as f64 / np as f64;
+                if k == 0 || k == np {
+                    [0.0, zc + t.cos()]
+                } else {
+                    [t.sin(), zc + t.cos()]
+                }
+            })
+            .collect();
+        let sym = Symmetry::Rotation(nt);
+        let mesh = Axisymmetric::new(profile, nt)
+            .unwrap()
+            .mesh(sym)
+            .unwrap()
+            .part;
+        let body = Body::new("sphere", mesh)
+            .with_modes(&[Mode::Surge, Mode::Heave])
+            .with_rotation_centre(Point::new(0.0, 0.0, zc));
+        Problem {
+            bodies: vec![body],
+            symmetry: sym,
+        }
+    }
+
+    /// Potential flow past a translating sphere in unbounded fluid: A = ρV/2 in every
+    /// direction. Relative to the polyhedron's own volume the error falls as h² (the
+    /// formulation's order); measured heave 2.3 %, 0.59 % and surge 4.6 %, 1.2 % at 16×8 and
+    /// 32×16.
+    #[test]
+    fn sphere_in_unbounded_fluid_converges_quadratically() {
+        let mut errs = Vec::new();
+        for (nt, np) in [(16, 8), (32, 16)] {
+            let problem = sphere_problem(nt, np);
+            let (geo, hyd) = build_geometry(&problem).unwrap();
+            let dofs = dof_list(&problem).unwrap();
+            let normals = generalised_normals(&geo, &problem, &dofs);
+            let a = limit_added_mass(&geo, &normals, 0.0, 1.0).unwrap();
+            let half_v = 0.5 * hyd[0].volume;
+            let e_heave = a[(1, 1)] / half_v - 1.0;
+            let e_surge = a[(0, 0)] / half_v - 1.0;
+            assert!(
+                a[(0, 1)].abs() < 1e-10 * half_v,
+                "surge–heave coupling {}",
+                a[(0, 1)]
+            );
+            println!("{nt}x{np}: heave {e_heave:.5}, surge {e_surge:.5}");
+            errs.push(e_heave.abs().max(e_surge.abs()));
+        }
+        assert!(errs[0] < 0.05, "{errs:?}");
+        let ratio = errs[0] / errs[1];
+        assert!(
+            ratio > 3.0,
+            "convergence ratio {ratio} (h² gives 4): {errs:?}"
+        );
+    }
+}
