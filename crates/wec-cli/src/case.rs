@@ -195,7 +195,6 @@ pub struct TimeSettings {
     /// Radiation model.
     pub radiation: Radiation,
     /// Optional CSV of the time series (path resolved against the case file).
-    #[allow(dead_code)] // written by the time-domain run (next increment)
     pub csv: Option<PathBuf>,
 }
 

@@ -318,3 +318,104 @@ fn wrong_values_name_field_and_range() {
     let out = wec(&["run", "/nonexistent/case.toml"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Time domain against frequency domain (3.74–3.77 vs 3.84–3.85).
+
+fn num(v: &Value, path: &[&str]) -> f64 {
+    let mut x = v;
+    for k in path {
+        x = &x[*k];
+    }
+    x.as_f64()
+        .unwrap_or_else(|| panic!("{path:?} missing in {v}"))
+}
+
+/// The shipped regular-wave example: power within 0.5 %, first-harmonic amplitudes within
+/// 0.5 %, with and without body-to-body coupling.
+#[test]
+fn rm3_regular_time_domain_matches_frequency_domain() {
+    let ex = repo().join("examples/rm3-regular.toml");
+    let ex = ex.to_str().unwrap();
+    for c in ["on", "off"] {
+        let td = json_of(&["run", ex, "--coupling", c, "--json"]);
+        let fd = json_of(&[
+            "run",
+            ex,
+            "--coupling",
+            c,
+            "--domain",
+            "frequency",
+            "--json",
+        ]);
+        assert_eq!(td["analysis"], "time");
+        let (pt, pf) = (
+            num(&td, &["ptos", "pto", "mean_power"]),
+            num(&fd, &["ptos", "pto", "mean_power"]),
+        );
+        assert!(
+            (pt / pf - 1.0).abs() < 5e-3,
+            "coupling {c}: TD {pt} FD {pf}"
+        );
+        for b in ["float", "spar"] {
+            let (xt, xf) = (
+                num(&td, &["bodies", b, "heave_amplitude"]),
+                num(&fd, &["bodies", b, "heave_amplitude"]),
+            );
+            assert!((xt / xf - 1.0).abs() < 5e-3, "{b}: TD {xt} FD {xf}");
+        }
+        let (rt, rf) = (
+            num(&td, &["ptos", "pto", "relative_amplitude"]),
+            num(&fd, &["ptos", "pto", "relative_amplitude"]),
+        );
+        assert!((rt / rf - 1.0).abs() < 5e-3, "relative: TD {rt} FD {rf}");
+        println!("coupling {c}: TD {pt:.1} W, FD {pf:.1} W");
+    }
+}
+
+/// A 2-hour irregular run (the shipped irregular example lengthened): power within 1 %,
+/// convolution and state space, with and without coupling.
+#[test]
+fn rm3_two_hour_irregular_time_domain_matches_frequency_domain() {
+    let text = std::fs::read_to_string(repo().join("examples/rm3-irregular.toml"))
+        .unwrap()
+        .replace(
+            "\"../data/rm3/rm3\"",
+            &format!("\"{}\"", repo().join("data/rm3/rm3").display()),
+        )
+        .replace("duration = 400.0", "duration = 7200.0");
+    for radiation in ["convolution", "state-space"] {
+        let t = text.replace(
+            "radiation = \"convolution\"",
+            &format!("radiation = \"{radiation}\""),
+        );
+        let case = write_case(&format!("irr2h-{radiation}"), &t);
+        let case = case.to_str().unwrap();
+        for c in ["on", "off"] {
+            let td = json_of(&["run", case, "--coupling", c, "--json"]);
+            let fd = json_of(&[
+                "run",
+                case,
+                "--coupling",
+                c,
+                "--domain",
+                "frequency",
+                "--json",
+            ]);
+            let (pt, pf) = (
+                num(&td, &["ptos", "pto", "mean_power"]),
+                num(&fd, &["ptos", "pto", "mean_power"]),
+            );
+            assert!(
+                (pt / pf - 1.0).abs() < 1e-2,
+                "{radiation}, coupling {c}: TD {pt} FD {pf}"
+            );
+            let (st, sf) = (
+                num(&td, &["bodies", "float", "heave_std"]),
+                num(&fd, &["bodies", "float", "heave_std"]),
+            );
+            assert!((st / sf - 1.0).abs() < 2e-2, "std: TD {st} FD {sf}");
+            println!("{radiation}, coupling {c}: TD {pt:.1} W, FD {pf:.1} W");
+        }
+    }
+}

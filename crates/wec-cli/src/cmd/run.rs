@@ -5,11 +5,14 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
+use nalgebra::DMatrix;
 use serde_json::{json, Map, Value};
 use wec_freq::{wave_power_per_metre, Device};
 use wec_hydro::Hydrodynamics;
+use wec_time::{Averaging, RadiationMethod, Simulation, SimulationConfig, WaveInput};
+use wec_waves::components::WaveComponents;
 
-use crate::case::{self, Case, Domain, PtoOptimize, Waves};
+use crate::case::{self, Case, Domain, PtoOptimize, Radiation, Waves};
 use crate::report::Report;
 
 /// Override of the case's body-to-body coupling.
@@ -295,7 +298,223 @@ fn report(case: &Case, s: &Stats, extra: Map<String, Value>) -> Report {
     Report::new(json, text)
 }
 
-/// The time-domain run (3.84)–(3.85) on the `wec-time` Cummins solver.
-pub fn time(_case: &Case) -> Result<(Stats, Map<String, Value>)> {
-    anyhow::bail!("the time domain of `wec run` is not available yet")
+/// The time-domain run (3.84)–(3.85) on the `wec-time` Cummins solver: the assembly's
+/// n-DOF memory-function matrix (its off-diagonal blocks present or dropped with the
+/// coupling switch), all linear PTOs (relative ones along `e_i − e_j`, (3.70)) and mooring
+/// dampers as one damping/stiffness matrix pair, moorings' springs as extra stiffness.
+///
+/// Statistics: mean PTO power over the solver's averaging window (after the ramp and one
+/// memory window, whole wave periods or whole repeat periods `2π/Δω`); in a regular wave the
+/// amplitudes are first harmonics at the wave frequency over the last whole wave periods
+/// after the ramp, in a sea `2σ`; standard deviations over all samples after the ramp.
+pub fn time(case: &Case) -> Result<(Stats, Map<String, Value>)> {
+    let Domain::Time(ts) = &case.domain else {
+        anyhow::bail!("not a time-domain case");
+    };
+    let sys = &case.system;
+    let asm = &sys.assembly;
+    let n = asm.n_dofs();
+    let (components, omega_reg) = match &case.waves {
+        Waves::Regular { omega, amplitude } => (
+            WaveComponents::regular(*amplitude, *omega, 0.0).with_heading(sys.heading),
+            Some(*omega),
+        ),
+        Waves::Irregular { components, .. } => (components.clone(), None),
+    };
+    let mut c = DMatrix::<f64>::zeros(n, n);
+    let mut k = DMatrix::<f64>::zeros(n, n);
+    for p in &sys.ptos {
+        let eet = &p.direction * p.direction.transpose();
+        c += &eet * p.damping;
+        k += &eet * p.stiffness;
+    }
+    let mooring_damped = sys.mooring_damping.iter().any(|&x| x != 0.0);
+    c += &sys.mooring_damping;
+    let pto = wec_time::LinearPto::new(c, k)?;
+    let config = SimulationConfig {
+        dt: ts.dt,
+        duration: ts.duration,
+        radiation: match ts.radiation {
+            Radiation::Convolution => RadiationMethod::Convolution,
+            Radiation::StateSpace => RadiationMethod::StateSpace,
+        },
+        ramp: (ts.ramp > 0.0).then_some(ts.ramp),
+        averaging: Averaging::WholePeriodsAfter(ts.ramp),
+        additional_stiffness: sys
+            .mooring_stiffness
+            .iter()
+            .any(|&x| x != 0.0)
+            .then(|| sys.mooring_stiffness.clone()),
+        ..SimulationConfig::default()
+    };
+    let sim = Simulation::new(asm, &WaveInput::Components(components), &config)
+        .context("setting up the time-domain run")?;
+    let res = sim.run(&pto).context("time-domain run")?;
+    let series = &res.series;
+    let t = &series.time;
+    let (a0, a1) = (res.summary.averaging_start, res.summary.averaging_end);
+    // Per-PTO power: the solver's exact integral when it is the only dissipator, else the
+    // trapezoid of −f_p·ξ' over the recorded samples of the same window.
+    let strokes: Vec<(Vec<f64>, Vec<f64>)> = sys
+        .ptos
+        .iter()
+        .map(|p| {
+            let proj = |v: &Vec<Vec<f64>>| -> Vec<f64> {
+                (0..t.len())
+                    .map(|s| (0..n).map(|i| p.direction[i] * v[i][s]).sum())
+                    .collect()
+            };
+            (proj(&series.position), proj(&series.velocity))
+        })
+        .collect();
+    let power: Vec<f64> = if sys.ptos.len() == 1 && !mooring_damped {
+        vec![res.summary.mean_pto_power]
+    } else {
+        sys.ptos
+            .iter()
+            .zip(&strokes)
+            .map(|(p, (y, u))| {
+                let f: Vec<f64> = (0..t.len())
+                    .map(|s| (p.damping * u[s] + p.stiffness * y[s]) * u[s])
+                    .collect();
+                window_mean(t, &f, a0, a1)
+            })
+            .collect()
+    };
+    let after = |v: &[f64]| -> Vec<f64> {
+        t.iter()
+            .zip(v)
+            .filter(|(&ti, _)| ti >= ts.ramp - 1e-9)
+            .map(|(_, &x)| x)
+            .collect()
+    };
+    let std_of = |v: &[f64]| std_dev(&after(v));
+    let std: Vec<f64> = (0..n).map(|i| std_of(&series.position[i])).collect();
+    let stroke_std: Vec<f64> = strokes.iter().map(|(y, _)| std_of(y)).collect();
+    let (amplitude, phase_deg, stroke_amplitude, harmonic_window) = match omega_reg {
+        Some(w) => {
+            let period = std::f64::consts::TAU / w;
+            let end = *t.last().unwrap_or(&0.0);
+            let whole = ((end - ts.ramp) / period).floor();
+            if whole < 1.0 {
+                anyhow::bail!(
+                    "the run has less than one wave period ({period:.4} s) after the ramp: \
+                     lengthen duration"
+                );
+            }
+            let start = end - whole * period;
+            let h = |v: &[f64]| first_harmonic(t, v, w, start, end);
+            let amp: Vec<(f64, f64)> = (0..n).map(|i| h(&series.position[i])).collect();
+            (
+                amp.iter().map(|a| a.0).collect::<Vec<_>>(),
+                amp.iter()
+                    .map(|a| Some(a.1.to_degrees()))
+                    .collect::<Vec<_>>(),
+                strokes.iter().map(|(y, _)| h(y).0).collect::<Vec<_>>(),
+                Some((start, end)),
+            )
+        }
+        None => (
+            std.iter().map(|s| 2.0 * s).collect(),
+            vec![None; n],
+            stroke_std.iter().map(|s| 2.0 * s).collect(),
+            None,
+        ),
+    };
+    if let Some(path) = &ts.csv {
+        series
+            .write_csv_file(path)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let mut extra = Map::new();
+    extra.insert(
+        "time_domain".into(),
+        json!({
+            "averaging_start": a0,
+            "averaging_end": a1,
+            "harmonic_window": harmonic_window.map(|(a, b)| vec![a, b]),
+            "memory_window": sim.memory_window(),
+            "steps": res.summary.steps,
+            "mean_absorbed_power": res.summary.mean_absorbed_power,
+            "frequency_domain_power": res.summary.frequency_domain_power,
+            "warnings": res.warnings.iter().chain(sim.warnings()).map(|w| w.to_string()).collect::<Vec<_>>(),
+            "csv": ts.csv.as_ref().map(|p| p.display().to_string()),
+        }),
+    );
+    Ok((
+        Stats {
+            amplitude,
+            std,
+            phase_deg,
+            power,
+            stroke_amplitude,
+            stroke_std,
+        },
+        extra,
+    ))
+}
+
+/// Population standard deviation.
+fn std_dev(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / v.len() as f64).sqrt()
+}
+
+/// Value at `x` of the linear interpolant of `(t, f)` (`t` ascending).
+fn lerp(t: &[f64], f: &[f64], x: f64) -> f64 {
+    let k = t.partition_point(|&s| s <= x).clamp(1, t.len() - 1);
+    let (t0, t1) = (t[k - 1], t[k]);
+    let r = if t1 > t0 { (x - t0) / (t1 - t0) } else { 0.0 };
+    f[k - 1] + r * (f[k] - f[k - 1])
+}
+
+/// `∫_a^b f dt` by the trapezoid rule on the samples, the partial end intervals by linear
+/// interpolation.
+fn trapezoid(t: &[f64], f: &[f64], a: f64, b: f64) -> f64 {
+    if t.len() < 2 || b <= a {
+        return 0.0;
+    }
+    let mut xs = vec![a];
+    let mut ys = vec![lerp(t, f, a)];
+    for (&ti, &fi) in t.iter().zip(f) {
+        if ti > a && ti < b {
+            xs.push(ti);
+            ys.push(fi);
+        }
+    }
+    xs.push(b);
+    ys.push(lerp(t, f, b));
+    xs.windows(2)
+        .zip(ys.windows(2))
+        .map(|(x, y)| 0.5 * (x[1] - x[0]) * (y[0] + y[1]))
+        .sum()
+}
+
+/// Mean of `f` over `[a, b]`.
+fn window_mean(t: &[f64], f: &[f64], a: f64, b: f64) -> f64 {
+    trapezoid(t, f, a, b) / (b - a)
+}
+
+/// First-harmonic amplitude and phase [rad] of `f` at `omega` over `[a, b]` (a whole number
+/// of periods): `X = (2/(b − a)) ∫ f e^{−iωt} dt`, so that `f ≈ Re(X e^{iωt})`.
+fn first_harmonic(t: &[f64], f: &[f64], omega: f64, a: f64, b: f64) -> (f64, f64) {
+    let fc: Vec<f64> = t
+        .iter()
+        .zip(f)
+        .map(|(&s, &x)| x * (omega * s).cos())
+        .collect();
+    let fs: Vec<f64> = t
+        .iter()
+        .zip(f)
+        .map(|(&s, &x)| -x * (omega * s).sin())
+        .collect();
+    let scale = 2.0 / (b - a);
+    let x = num_complex::Complex64::new(
+        scale * trapezoid(t, &fc, a, b),
+        scale * trapezoid(t, &fs, a, b),
+    );
+    (x.norm(), x.arg())
 }
