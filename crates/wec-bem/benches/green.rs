@@ -1,6 +1,6 @@
 //! Throughput of the wave parts of the Green functions (value + gradient) on random
 //! field/source pairs typical of a 1000-panel mesh: panel centroids on a hemisphere of
-//! radius a = 5 m (z ≤ 0), K a = 1 (K = 0.2 rad/m); finite depth h = 2a and h = a/… .
+//! radius a = 5 m (z ≤ 0), K a = 1 (K = 0.2 rad/m); finite depth h = 2a and h = 1.2a.
 //! Run: `cargo bench -p wec-bem --bench green`. Each iteration evaluates 10⁴ pairs.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -73,9 +73,12 @@ fn bench(c: &mut Criterion) {
 
     let mut setup = c.benchmark_group("green_setup");
     setup.sample_size(10);
-    setup.bench_function("finite_depth_new_h10", |b| {
-        b.iter(|| FiniteDepthGreen::new(black_box(k), 2.0 * a).unwrap())
-    });
+    // table size grows with k0 h up to k0 h = 8 (grid step 0.1/k0), then drops to h/10
+    for &kh in &[2.0, 7.9] {
+        setup.bench_function(format!("finite_depth_new_Kh{kh}"), |b| {
+            b.iter(|| FiniteDepthGreen::new(black_box(k), kh / k).unwrap())
+        });
+    }
     setup.finish();
 }
 

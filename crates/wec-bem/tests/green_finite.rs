@@ -263,7 +263,7 @@ fn finite_depth_matches_direct_integration_beyond_the_fixture() {
     let mut worst = 0.0_f64;
     let mut n = 0;
     for &h in &[1.0, 7.0] {
-        for &kh in &[0.05, 0.7, 3.0, 10.0] {
+        for &kh in &[0.005, 0.05, 0.7, 3.0, 7.9, 8.1, 40.0] {
             let k = kh / h;
             let g = FiniteDepthGreen::new(k, h).unwrap();
             let k0 = g.wavenumber();

@@ -36,7 +36,7 @@
 //! `E` decays like `e^{−2μh}` and has simple poles at `K` (residue `−2K`) and `k0`
 //! (residue `c0`), so `Ψ` is smooth (analytic) for `v ∈ [−4h, 0]`: no singularity is left.
 //! * `R < 2h`: `Ψ`, `∂Ψ/∂R`, `∂Ψ/∂v` are tabulated per `(K, h)` in `new` on a uniform grid
-//!   (`Δ = h/10`, refined to `0.1/k0` when `k0 h < 10`) and interpolated with 6 × 6-point
+//!   (`Δ = h/10`, refined to `0.1/k0` when `k0 h < 8`) and interpolated with 6 × 6-point
 //!   Lagrange polynomials. Node values: composite 16-point Gauss–Legendre quadrature on
 //!   `[0, μ_max]` with breakpoints at both poles; the principal values are taken by
 //!   subtracting `ρ_p g(p)/(μ − p)` and adding back `ρ_p g(p) ln((μ_max − p)/p)`.
@@ -50,7 +50,7 @@
 //! `tests/data/green_finite_depth.csv` (h = 1, K h = 0.2 … 5) the worst relative error of
 //! `G_real` is 5e-9, of the principal-value integral 1.5e-8 (relative to max(|PV|, 1)), of
 //! the residue 2e-14; against direct numerical integration of John's integral from `N` and
-//! `D` at 192 further points (K h = 0.05 … 10, R/h = 0.01 … 6, points near the surface and
+//! `D` at 336 further points (K h = 0.005 … 40, R/h = 0.01 … 6, points near the surface and
 //! the bed) the worst error is 1.4e-8 (relative to max(|PV|, 1/h, π N(k0)/D'(k0))); the two
 //! representations agree across `R = 2h` to ≤ 4e-9. `G_h → G_∞` as `h` grows (relative
 //! difference 6e-6 at K h = 32).
@@ -161,7 +161,9 @@ impl PsiTable {
     fn build(k: f64, h: f64, k0: f64, c0: f64) -> Self {
         use rayon::prelude::*;
         let kh_eff = k0 * h;
-        let step = if kh_eff < 10.0 {
+        // The pole terms of Ψ (scale 1/k0) have amplitude ~ K e^{−2Kh}: negligible on the
+        // h/10 grid once k0 h ≥ 8; below, the grid resolves them.
+        let step = if kh_eff < 8.0 {
             (h / 10.0).min(0.1 / k0)
         } else {
             h / 10.0
@@ -169,11 +171,12 @@ impl PsiTable {
         let r_max = R_FAR_OVER_H * h;
         let n_r = ((r_max / step).ceil() as usize + 1).max(6);
         let n_v = ((4.0 * h / step).ceil() as usize + 1).max(6);
-        // μ quadrature: breakpoints at 0, the poles, μ_max; panels ≤ 1/h wide (and ≤ π/R_max
-        // for the Bessel oscillation).
+        // μ quadrature: breakpoints at 0, the poles, μ_max (E ~ e^{−2μh} < e^{−40} beyond
+        // 20/h); panels ≤ π/R_max wide (a quarter period of J0(μR) per node pair; the
+        // nearest complex singularities of E, ±i k_1, are ≥ π/(2h) off the axis).
         let (p1, p2) = (k.min(k0), k.max(k0));
-        let mu_max = 1.5 * p2 + 40.0 / h;
-        let width = (1.0 / h).min(PI / r_max);
+        let mu_max = (20.0 / h).max(1.2 * p2 + 2.0 / h);
+        let width = PI / r_max;
         let (gx, gw) = gauss_legendre(16);
         let mut mus = Vec::new();
         let mut ws = Vec::new();
@@ -198,6 +201,7 @@ impl PsiTable {
             }
         }
         let es: Vec<f64> = mus.iter().map(|&m| e_fun(m, k, h)).collect();
+        let decay: Vec<f64> = mus.iter().map(|&m| (-m * step).exp()).collect();
         // Poles p with residues ρ_p; correction factor ln((μ_max − p)/p) − Σ w/(μ − p).
         let mut poles = vec![(k, -2.0 * k)];
         if k0 != k {
@@ -219,12 +223,18 @@ impl PsiTable {
                 let j0: Vec<f64> = mus.iter().map(|&m| bessel_j0(m * r)).collect();
                 let j1: Vec<f64> = mus.iter().map(|&m| bessel_j1(m * r)).collect();
                 let mut col = Vec::with_capacity(n_v);
+                // w E(μ) e^{μv}, stepped down in v by the factor e^{−μ Δ}
+                let mut wee: Vec<f64> = ws.iter().zip(&es).map(|(w, e)| w * e).collect();
                 for j in 0..n_v {
                     let v = -(j as f64) * step;
+                    if j > 0 {
+                        for (x, d) in wee.iter_mut().zip(&decay) {
+                            *x *= d;
+                        }
+                    }
                     let (mut s0, mut sr, mut sv) = (0.0, 0.0, 0.0);
                     for idx in 0..mus.len() {
-                        let m = mus[idx];
-                        let a = ws[idx] * es[idx] * (m * v).exp();
+                        let (m, a) = (mus[idx], wee[idx]);
                         s0 += a * j0[idx];
                         sr -= a * m * j1[idx];
                         sv += a * m * j0[idx];
