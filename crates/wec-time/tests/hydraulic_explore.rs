@@ -172,3 +172,56 @@ fn solver_convergence() {
         }
     }
 }
+
+/// CPU time (user + system) of this thread group [s], from /proc (Linux only).
+fn cpu_time() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let f: Vec<&str> = s
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let ut: f64 = f.get(11).and_then(|x| x.parse().ok()).unwrap_or(0.0);
+    let st: f64 = f.get(12).and_then(|x| x.parse().ok()).unwrap_or(0.0);
+    (ut + st) / 100.0
+}
+
+#[test]
+#[ignore]
+fn cpu_cost() {
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let mem = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
+    let cfg = HydraulicConfig::chapter_3_7_5();
+    let waves = WaveInput::Components(pm_sea(1.5, 11.0, 1));
+    for rad in [
+        wec_time::RadiationMethod::Convolution,
+        wec_time::RadiationMethod::StateSpace,
+    ] {
+        let sc = SimulationConfig {
+            duration: 7200.0,
+            averaging: Averaging::From(0.0),
+            record_every: 1_000_000,
+            radiation: rad,
+            ..Default::default()
+        };
+        let sim = Simulation::with_memory(&h, &mem, &waves, &sc).unwrap();
+        let run = run_hydraulic(&sim, &cfg, 0, 1, &ThermalOptions::default()).unwrap();
+        let coul = wec_time::CoulombPto::single(run.summary.force_mean, 1.0).unwrap();
+        let n = 20;
+        let c0 = cpu_time();
+        for _ in 0..n {
+            std::hint::black_box(sim.run(&run.pto).unwrap());
+        }
+        let c1 = cpu_time();
+        for _ in 0..n {
+            std::hint::black_box(sim.run(&coul).unwrap());
+        }
+        let c2 = cpu_time();
+        println!(
+            "{rad:?}: hydraulic {:.1} ms CPU per 2-h run, constant Coulomb {:.1} ms",
+            (c1 - c0) / n as f64 * 1e3,
+            (c2 - c1) / n as f64 * 1e3
+        );
+    }
+}

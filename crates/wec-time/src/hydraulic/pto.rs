@@ -184,6 +184,14 @@ impl HydraulicPto {
     }
 }
 
+impl HydraulicPto {
+    /// `(p1, p2)` [Pa] at HP gas volume `vol1` [m³].
+    #[inline]
+    fn pressures(&self, vol1: f64) -> (f64, f64) {
+        self.config.accumulators.pressures(&self.charge, vol1)
+    }
+}
+
 impl Pto for HydraulicPto {
     fn n_dofs(&self) -> usize {
         self.n
@@ -251,14 +259,15 @@ impl Pto for HydraulicPto {
     }
 
     fn coulomb_level(&self, _t: f64, z: &[f64]) -> f64 {
-        self.config.coulomb_force(&self.charge, z[STATE_VOL1])
+        let (p1, p2) = self.pressures(z[STATE_VOL1]);
+        (self.config.ram_area * (p1 - p2)).max(0.0)
     }
 
     fn state_derivative(&self, _t: f64, _x: &[f64], v: &[f64], z: &[f64], dz: &mut [f64]) {
         let c = &self.config;
         let acc = &c.accumulators;
         let vol1 = z[STATE_VOL1];
-        let (p1, p2) = acc.pressures(&self.charge, vol1);
+        let (p1, p2) = self.pressures(vol1);
         let dp = p1 - p2;
         let u = v[self.dof];
         let q = c.ram_flow(u);

@@ -15,13 +15,15 @@
 //! 3. stop when `|T̄_i − T| ≤ tol` for both gases and the mean `Δp` moved by less than
 //!    `dp_rel_tol` (so that the run started at its own mean state and carries no start-up
 //!    transient of the accumulators);
-//! 4. otherwise `τ_i ← τ_i · T / T̄_i` (corrects the bias of the fluctuations, `T̄ ≠ T(v̄)`)
-//!    and `Δp ← Δp + ω (Δp̄ − Δp)` (towards the measured value), and repeat. The first
-//!    update of Δp takes the full step (`ω = 1`), later ones are under-relaxed
-//!    (`ω = relaxation`, 0.5 by default): in short windows the mean `Δp̄` of a run depends on
-//!    the state it starts from (the accumulators relax over minutes), with a slope near −1
-//!    for latching in irregular seas, which makes the undamped update oscillate between two
-//!    values.
+//! 4. otherwise `τ_i ← τ_i · (T / T̄_i)^ω_i` (corrects the bias of the fluctuations,
+//!    `T̄ ≠ T(v̄)`) and `Δp ← Δp + ω_p (Δp̄ − Δp)` (towards the measured value), and repeat.
+//!    The steps `ω` start at 1 and are multiplied by `relaxation` (0.5) each time their error
+//!    changes sign: in short windows the mean `Δp̄` of a run depends on the state it starts
+//!    from (the accumulators relax over minutes), with a slope near −1 for latching in
+//!    irregular seas, so full steps would repeat a 2-cycle; halving the step on each sign
+//!    change averages it out, while smooth cases keep full steps. (Sign changes of the
+//!    temperature errors count from the third run: the first two mostly follow the first
+//!    jump of Δp.)
 //!
 //! Convergence is typically reached in 2–4 runs: the first run finds `Δp̄`, the second corrects
 //! the fluctuation bias, which changes little afterwards. In strongly non-linear regimes
@@ -42,14 +44,15 @@ pub struct ThermalOptions {
     /// Relative tolerance on the change of the mean pressure difference between iterations
     /// (default 0.01).
     pub dp_rel_tol: f64,
-    /// Largest number of runs (default 8).
+    /// Largest number of runs (default 10).
     pub max_iterations: usize,
     /// First guess of the mean pressure difference `p1 − p2` [Pa] (default 100 bar).
     pub initial_dp: f64,
     /// Largest temperature error [K] accepted when the iteration has not converged within
     /// `max_iterations` (default 3 K).
     pub accept_tolerance: f64,
-    /// Under-relaxation factor ω ∈ (0, 1] of the Δp updates after the first (default 0.5).
+    /// Factor ∈ (0, 1] applied to a correction's step each time its error changes sign
+    /// (default 0.5).
     pub relaxation: f64,
 }
 
@@ -58,7 +61,7 @@ impl Default for ThermalOptions {
         ThermalOptions {
             tolerance: 0.5,
             dp_rel_tol: 0.01,
-            max_iterations: 8,
+            max_iterations: 10,
             initial_dp: 1.0e7,
             accept_tolerance: 3.0,
             relaxation: 0.5,
@@ -151,6 +154,8 @@ where
     let mut history = Vec::new();
     let mut last = (f64::NAN, f64::NAN);
     let mut best: Option<(f64, GasCharge, GasState, T)> = None;
+    let mut steps = [1.0f64; 3];
+    let mut prev_err = [0.0f64; 3];
     for _ in 0..opts.max_iterations {
         let initial = acc.state_at(dp, tau1, tau2)?;
         let charge = acc.charge_for(&initial);
@@ -185,13 +190,20 @@ where
         if best.as_ref().is_none_or(|b| err < b.0) {
             best = Some((err, charge, initial, out));
         }
-        let w = if history.len() == 1 {
-            1.0
-        } else {
-            opts.relaxation
-        };
-        tau1 *= target / avg.t1_mean;
-        tau2 *= target / avg.t2_mean;
+        // Adaptive under-relaxation: each correction takes full steps until its error changes
+        // sign (a 2-cycle of a chaotic run), then its step is multiplied by `relaxation`.
+        let errs = [avg.dp_mean - dp, avg.t1_mean - target, avg.t2_mean - target];
+        // The temperature errors of the first two runs mostly reflect the first jump of Δp,
+        // so their sign changes count from the third run on.
+        for k in 0..3 {
+            if prev_err[k] * errs[k] < 0.0 && (k == 0 || history.len() >= 3) {
+                steps[k] *= opts.relaxation;
+            }
+        }
+        prev_err = errs;
+        tau1 *= (target / avg.t1_mean).powf(steps[1]);
+        tau2 *= (target / avg.t2_mean).powf(steps[2]);
+        let w = steps[0];
         // A run whose buoy never moved leaves Δp̄ → 0; keep the design point positive.
         dp = (dp + w * (avg.dp_mean - dp)).max(1.0e3);
     }
