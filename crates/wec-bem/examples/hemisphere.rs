@@ -46,8 +46,8 @@ fn main() {
         r.hydro.added_mass_infinite.as_ref().unwrap()[(0, 0)] / m
     );
     println!(
-        "{:>6} {:>8} {:>8} {:>7} {:>8} {:>8} {:>7} {:>9}",
-        "ka", "A*", "Hulme", "err%", "B*", "Hulme", "err%", "Hask/dir"
+        "{:>6} {:>8} {:>8} {:>7} {:>8} {:>8} {:>7} {:>9} {:>10} {:>10}",
+        "ka", "A*", "Hulme", "err%", "B*", "Hulme", "err%", "Hask/dir", "B*(|Γ|dir)", "B*(|Γ|Hsk)"
     );
     for (i, &k) in ka.iter().enumerate() {
         let w = omega[i];
@@ -56,8 +56,11 @@ fn main() {
         let ea = 100.0 * (am / TABLE_ADDED_MASS_STAR[i + 1] - 1.0);
         let eb = 100.0 * (bm / TABLE_DAMPING_STAR[i + 1] - 1.0);
         let hd = r.haskind[0][i][0].norm() / r.hydro.excitation[0][i][0].norm();
+        let bh = |f: f64| w.powi(3) * f * f / (2.0 * rho * g.powi(3)) / (m * w);
+        let b_dir = bh(r.hydro.excitation[0][i][0].norm());
+        let b_hsk = bh(r.haskind[0][i][0].norm());
         println!(
-            "{k:6.2} {am:8.4} {:8.4} {ea:7.2} {bm:8.4} {:8.4} {eb:7.2} {hd:9.4}",
+            "{k:6.2} {am:8.4} {:8.4} {ea:7.2} {bm:8.4} {:8.4} {eb:7.2} {hd:9.4} {b_dir:10.4} {b_hsk:10.4}",
             TABLE_ADDED_MASS_STAR[i + 1],
             TABLE_DAMPING_STAR[i + 1]
         );
