@@ -419,3 +419,15 @@ fn rm3_two_hour_irregular_time_domain_matches_frequency_domain() {
         }
     }
 }
+
+/// The Exercise 3.3 example at its optimal draught: the optimal damping gives the
+/// axisymmetric heave bound ρg³A²/(4ω³) (3.41) to within the BEM's Haskind consistency.
+#[test]
+fn ex33_example_reaches_the_power_bound() {
+    let ex = repo().join("examples/ex33.toml");
+    let v = json_of(&["run", ex.to_str().unwrap(), "--json"]);
+    let w = std::f64::consts::TAU / 8.0;
+    let p_max = 1000.0 * 9.81f64.powi(3) / (4.0 * w.powi(3));
+    let p = num(&v, &["ptos", "pto", "mean_power"]);
+    assert!((p / p_max - 1.0).abs() < 5e-3, "P/Pmax = {}", p / p_max);
+}

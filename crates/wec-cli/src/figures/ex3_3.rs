@@ -422,6 +422,31 @@ pub fn table(t_star: &[f64], res: Resolution) -> Result<Vec<Row>> {
     Ok(rows)
 }
 
+/// Radius [m] of the shipped example `examples/ex33.toml`.
+pub const EXAMPLE_RADIUS: f64 = 5.0;
+
+/// Frequencies [rad/s] of the example's data: T* = 3 … 14 in steps of 0.1 for radius `a`.
+pub fn example_omegas(a: f64) -> Vec<f64> {
+    (0..=110)
+        .map(|i| 2.0 * PI / (3.0 + 0.1 * i as f64) * (G / a).sqrt())
+        .collect()
+}
+
+/// The exercise's two-body coefficients for radius `a` [m] at `omegas` (the content of
+/// `examples/data/ex33-a5.json` for a = 5 m): float heave from the BEM, body 2 with
+/// `A22 = 0.6897πρb³`, `B22 = 0`, no coupling, `F_e,2 = 0`; the mass of body 2 is left zero
+/// (the case file sets `m2 = ρπb²d`).
+pub fn example_hydro(a: f64, omegas: &[f64]) -> Result<HydroData> {
+    let float = float_hydro(a, D_BEM * a, omegas, Resolution::standard())?;
+    let mut h = TwoBody::new(a, &float.select_dofs(|d| d.body == 0))?.hydro;
+    h.source = format!(
+        "Exercise 3.3 (wec figures ex3_3): float of radius {a} m from the BEM (body 2 at depth \
+         {} m), A22 = 0.6897 pi rho b^3, B22 = A12 = B12 = 0, F_e2 = 0",
+        D_BEM * a
+    );
+    Ok(h)
+}
+
 /// The figure `ex3_3`: optimal d/a, C* and P/P_max against T*, plus the float's A11*, B11*
 /// (the chapter's Fig. 3.13, whose numbers it does not print).
 pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
@@ -637,6 +662,62 @@ mod tests {
                 bh / b6
             );
         }
+    }
+
+    fn example_json() -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/data/ex33-a5.json")
+    }
+
+    /// Regenerate `examples/data/ex33-a5.json` and print the example's optimum:
+    /// `cargo test --release -p wec-cli --bin wec write_example -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "writes examples/data/ex33-a5.json"]
+    fn write_example() {
+        let a = EXAMPLE_RADIUS;
+        let h = example_hydro(a, &example_omegas(a)).unwrap();
+        wec_hydro::io::write_hydro_json(&h, &example_json()).unwrap();
+        let m = TwoBody { a, hydro: h };
+        let w = 2.0 * PI / 8.0;
+        let o = m.optimum(w, 200.0 * a).unwrap();
+        println!(
+            "a = {a} m, T = 8 s (T* = {:.4}): d = {:.4} m, m2 = {:.6e} kg, C = {:.6e} N s/m, \
+             P = {:.6e} W/m^2, Pmax = {:.6e}",
+            8.0 * (G / a).sqrt(),
+            o.d,
+            m.m2(o.d),
+            o.c,
+            o.power,
+            o.power_max
+        );
+    }
+
+    /// The shipped example data are what the code computes (spot check of 3 frequencies).
+    #[test]
+    fn shipped_example_json_is_reproduced() {
+        let shipped = wec_hydro::io::read_hydro_json(&example_json()).unwrap();
+        let a = EXAMPLE_RADIUS;
+        let all = example_omegas(a);
+        let pick = [all[0], all[55], all[110]];
+        let fresh = example_hydro(a, &pick).unwrap();
+        for (k, &w) in fresh.omega.iter().enumerate() {
+            let j = shipped
+                .omega
+                .iter()
+                .position(|&x| (x - w).abs() < 1e-12 * w)
+                .unwrap();
+            for (x, y) in [
+                (fresh.added_mass[k][(0, 0)], shipped.added_mass[j][(0, 0)]),
+                (
+                    fresh.radiation_damping[k][(0, 0)],
+                    shipped.radiation_damping[j][(0, 0)],
+                ),
+                (fresh.excitation[0][k][0].re, shipped.excitation[0][j][0].re),
+                (fresh.excitation[0][k][0].im, shipped.excitation[0][j][0].im),
+            ] {
+                assert!((x - y).abs() <= 1e-9 * x.abs().max(y.abs()), "{x} vs {y}");
+            }
+        }
+        assert_eq!(shipped.added_mass[0][(1, 1)], fresh.added_mass[0][(1, 1)]);
     }
 
     #[test]
