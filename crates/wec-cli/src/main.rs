@@ -40,6 +40,8 @@ enum Command {
     Figures(cmd::figures::FiguresArgs),
     /// Run a case file (bodies, PTOs, moorings, waves; frequency or time domain).
     Run(cmd::run::RunArgs),
+    /// Time-domain (Cummins) simulation: radiation memory, linear or Coulomb/latching PTO.
+    Time(cmd::time::TimeArgs),
 }
 
 fn main() -> ExitCode {
@@ -57,6 +59,7 @@ fn main() -> ExitCode {
         Command::Freq(a) => cmd::freq::run(a),
         Command::Figures(a) => cmd::figures::run(a),
         Command::Run(a) => cmd::run::run(a),
+        Command::Time(a) => cmd::time::run(a),
     };
     match result {
         Ok(report) => {

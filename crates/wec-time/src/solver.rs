@@ -80,9 +80,10 @@ pub enum RadiationMethod {
 /// Choice of the averaging window for the summary statistics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Averaging {
-    /// Start after the ramp and one memory window; the window is then shortened to a whole
-    /// number of periods for a regular wave, or of the repeat period `2π/Δω` for equally
-    /// spaced components (so that (3.63)'s orthogonality holds exactly over the window).
+    /// Start after the ramp and the longer of one memory window and a quarter of the run (at
+    /// most 300 s: the start-up transient); the window is then shortened to a whole number of
+    /// periods for a regular wave, or of the repeat period `2π/Δω` for equally spaced
+    /// components (so that (3.63)'s orthogonality holds exactly over the window).
     Auto,
     /// From the given time [s] to the end of the run, exactly.
     From(f64),
@@ -509,7 +510,10 @@ impl Simulation {
                         }
                         t0
                     }
-                    _ => (config.ramp.unwrap_or(0.0) + window).min(0.5 * duration),
+                    // Skip the ramp and the start-up transient: the longer of one memory
+                    // window and a quarter of the run (at most 300 s).
+                    _ => (config.ramp.unwrap_or(0.0) + window.max((0.25 * duration).min(300.0)))
+                        .min(0.5 * duration),
                 };
                 let repeat = if omegas.len() == 1 {
                     Some(std::f64::consts::TAU / omegas[0])

@@ -34,6 +34,10 @@ pub struct HemisphereArgs {
     /// Water density ρ [kg/m³].
     #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_negative_numbers = true)]
     pub density: f64,
+    /// Print the memory function g_r(t) (3.51) and the reconstruction error of A and B
+    /// (3.48–3.49) over ka ∈ [0.1, 5] instead of the coefficients.
+    #[arg(long, conflicts_with_all = ["ka", "omega", "period"])]
+    pub irf: bool,
 }
 
 /// Run a `wec hydro` subcommand.
@@ -48,6 +52,12 @@ fn hemisphere(a: &HemisphereArgs) -> Result<Report> {
     let density = positive("--density", a.density)?;
     let h = Hemisphere::new(radius, density, wec_waves::GRAVITY)?;
     let g = wec_waves::GRAVITY;
+    if a.irf {
+        let omegas: Vec<f64> = (0..200)
+            .map(|i| (0.1 * 50f64.powf(i as f64 / 199.0) * g / radius).sqrt())
+            .collect();
+        return super::time::irf_report(&h, &omegas, "ka ∈ [0.1, 5]");
+    }
     let omega: Vec<f64> = match (&a.ka, &a.omega, &a.period) {
         (Some(s), None, None) => positive_list("--ka", s)?
             .into_iter()

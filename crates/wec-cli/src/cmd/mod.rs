@@ -5,3 +5,4 @@ pub mod figures;
 pub mod freq;
 pub mod hydro;
 pub mod run;
+pub mod time;

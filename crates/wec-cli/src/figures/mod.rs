@@ -7,6 +7,7 @@ use crate::plot::FigureOutput;
 
 pub mod ex3_3;
 mod fig3_08_09;
+mod fig3_20_demo;
 
 /// Options shared by all figures.
 #[derive(Clone, Copy, Debug, Default)]
@@ -36,5 +37,10 @@ pub fn registry() -> Vec<FigureSpec> {
         id: "ex3_3",
         caption: "Exercise 3.3: two-body heaving converter — optimal d/a, C* and P/Pmax versus T* (BEM float coefficients)",
         build: ex3_3::build,
+    },
+    FigureSpec {
+        id: "fig3_20_demo",
+        caption: "Demonstration in the layout of Fig. 3.20: constant Coulomb damping, regular wave — dξ/dt, fe and ξ (wec-time stick–slip)",
+        build: fig3_20_demo::build,
     }]
 }
