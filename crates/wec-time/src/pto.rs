@@ -263,13 +263,12 @@ impl Pto for LinearPto {
         // Column-major storage: entry (i, j) at i + j n.
         let c = self.damping.as_slice();
         let k = self.stiffness.as_slice();
-        force.iter_mut().for_each(|f| *f = 0.0);
-        for j in 0..n {
-            let (vj, xj) = (v[j], x[j]);
-            let (cj, kj) = (&c[j * n..(j + 1) * n], &k[j * n..(j + 1) * n]);
-            for i in 0..n {
-                force[i] -= cj[i] * vj + kj[i] * xj;
+        for i in 0..n {
+            let mut s = 0.0;
+            for j in 0..n {
+                s += c[i + j * n] * v[j] + k[i + j * n] * x[j];
             }
+            force[i] = -s;
         }
     }
     fn linear_coefficients(&self) -> Option<(DMatrix<f64>, DMatrix<f64>)> {

@@ -932,8 +932,12 @@ impl<'a> Runner<'a> {
             }
             self.f[i] = s;
         }
-        self.fc.iter_mut().for_each(|q| *q = 0.0);
         let mut stick_one = false;
+        if self.coul.is_none() || mode == Contact::Free {
+            for q in 0..n {
+                self.fc[q] = 0.0;
+            }
+        }
         if let Some(c) = &self.coul {
             self.phi = self.pto.coulomb_level(t, z).max(0.0);
             match mode {
@@ -977,8 +981,10 @@ impl<'a> Runner<'a> {
                 self.a[i] = s;
             }
         }
-        dy[..n].copy_from_slice(v);
-        dy[n..2 * n].copy_from_slice(&self.a);
+        for i in 0..n {
+            dy[i] = v[i];
+            dy[n + i] = self.a[i];
+        }
         self.pto
             .state_derivative(t, x, v, z, &mut dy[2 * n..2 * n + m]);
         if let Radiation::StateSpace(s) = &sim.rad {
