@@ -1,0 +1,408 @@
+//! Figs 3.15–3.26: the heaving hemisphere (a = 5 m) with Coulomb damping and with the
+//! hydraulic PTO of §3.7 — constant-Φ performance curves and regulation parabolas (3.15), the
+//! 2-hour §3.7.5 run (3.16), latching in regular waves (3.17–3.21) and in irregular waves
+//! (3.22–3.26). ρ = 1025 kg/m³, g = 9.81 m/s², dt = 0.1 s, the chapter's 225-component PM with
+//! seed 1; V0 = 3.45 m³ for §3.7.6 (the chapter does not state it; docs/validation.md).
+
+use anyhow::Result;
+use wec_hydro::hemisphere::Hemisphere;
+use wec_time::hydraulic::{
+    coulomb_grid, grid_r_g, optimize_g_over_r, run_hydraulic, GSearch, HydraulicConfig,
+    HydraulicRun, ThermalOptions,
+};
+use wec_time::{
+    Averaging, MemoryFunctions, MemoryOptions, Simulation, SimulationConfig, WaveInput,
+};
+use wec_waves::{discretise, Discretisation, PiersonMoskowitz};
+
+use super::FigureOptions;
+use crate::plot::{FigureOutput, Legend, LinePlot, Series, Stroke};
+
+/// Gas volume used for the §3.7.6 circuit [m³].
+pub const V0_LATCHING: f64 = 3.45;
+const AW: f64 = 0.667;
+const T_REG: f64 = 9.0;
+
+struct Setup {
+    h: Hemisphere,
+    mem: MemoryFunctions,
+}
+
+fn setup() -> Result<Setup> {
+    let h = Hemisphere::new(5.0, wec_waves::SEA_WATER_DENSITY, wec_waves::GRAVITY)?;
+    let mem = MemoryFunctions::compute(&h, &MemoryOptions::default())?;
+    Ok(Setup { h, mem })
+}
+
+fn pm(hs: f64, te: f64) -> Result<WaveInput> {
+    let s = PiersonMoskowitz::new(hs, te)?;
+    Ok(WaveInput::Components(discretise(
+        &s,
+        &Discretisation::chapter(),
+        1,
+    )))
+}
+
+fn regular() -> WaveInput {
+    WaveInput::regular(AW, std::f64::consts::TAU / T_REG, 0.0)
+}
+
+fn sim(
+    s: &Setup,
+    w: &WaveInput,
+    duration: f64,
+    warmup: f64,
+    record_every: usize,
+) -> Result<Simulation> {
+    let cfg = SimulationConfig {
+        duration,
+        averaging: Averaging::From(warmup),
+        record_every,
+        ..Default::default()
+    };
+    Ok(Simulation::with_memory(&s.h, &s.mem, w, &cfg)?)
+}
+
+/// Temperature-iteration settings: the defaults, or for `--quick` (10-min runs, where a
+/// latched run's mean temperatures are noisy) a looser acceptance of 15 K.
+fn thermal(opts: &FigureOptions) -> ThermalOptions {
+    if opts.quick {
+        ThermalOptions {
+            accept_tolerance: 15.0,
+            max_iterations: 6,
+            ..Default::default()
+        }
+    } else {
+        ThermalOptions::default()
+    }
+}
+
+fn stride_for(warmup: f64, duration: f64) -> usize {
+    // Record the start of the averaging window (needed for the summary) and little else.
+    let t = if warmup > 0.0 { warmup } else { duration };
+    (t / 0.1).round() as usize
+}
+
+/// Fig. 3.15: P/Hs² against Φ/Hs for Te = 5…13 s with the regulation parabolas
+/// P/Hs² = G (Φ/Hs)² (3.96) for G1…G4.
+pub fn build_3_15(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
+    let s = setup()?;
+    let hs = 2.0;
+    let (dur, n) = if opts.quick { (300.0, 6) } else { (900.0, 25) };
+    let tes = [5.0, 7.0, 9.0, 11.0, 13.0];
+    let sims = tes
+        .iter()
+        .map(|&te| sim(&s, &pm(hs, te)?, dur, 0.0, stride_for(0.0, dur)))
+        .collect::<Result<Vec<_>>>()?;
+    let phi_hs: Vec<f64> = (1..=n).map(|k| 250e3 * k as f64 / n as f64).collect();
+    let forces: Vec<f64> = phi_hs.iter().map(|p| p * hs).collect();
+    let grid = coulomb_grid(&sims, &forces, 1.0, None)?;
+    let mut p = LinePlot::new(
+        "Fig. 3.15 — constant Coulomb force Φ, hemisphere a = 5 m, 15-min averages",
+        "Φ/Hs (kN/m)",
+        "P/Hs² (kW/m²)",
+    );
+    p.x_range = Some((0.0, 250.0));
+    p.y_range = Some((0.0, 12.0));
+    let x: Vec<f64> = phi_hs.iter().map(|v| v / 1e3).collect();
+    for (i, (te, row)) in tes.iter().zip(&grid).enumerate() {
+        let y = row.iter().map(|c| c.mean_power / hs / hs / 1e3).collect();
+        p.series
+            .push(Series::line(format!("Te = {te} s"), x.clone(), y).with_colour(i));
+    }
+    for (k, g) in [0.4e-6, 0.6e-6, 1.0e-6, 2.0e-6].iter().enumerate() {
+        let xs: Vec<f64> = (0..=100).map(|j| 2.5 * j as f64).collect();
+        let ys = xs.iter().map(|xk| g * (xk * 1e3).powi(2) / 1e3).collect();
+        p.series.push(
+            Series::line(format!("G{} = {:.1}e-6 s/kg", k + 1, g * 1e6), xs, ys)
+                .with_colour(5 + k % 3)
+                .with_stroke(Stroke::Dashed),
+        );
+    }
+    Ok(vec![FigureOutput::single("fig3_15", p)])
+}
+
+/// Fig. 3.16: the §3.7.5 run, Hs = 1.5 m, Te = 11 s, 2 h: pressures, P(t)/Hs² and P_m(t)/Hs².
+pub fn build_3_16(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
+    let s = setup()?;
+    let hs = 1.5;
+    let dur = if opts.quick { 1200.0 } else { 7200.0 };
+    let every = 10;
+    let sm = sim(&s, &pm(hs, 11.0)?, dur, 0.0, every)?;
+    let run = run_hydraulic(&sm, &HydraulicConfig::chapter_3_7_5(), 0, 1, &thermal(opts))?;
+    let ts = &run.result.series;
+    let col = |name: &str| -> Vec<f64> {
+        ts.pto_output_names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| ts.pto_outputs[i].clone())
+            .unwrap_or_default()
+    };
+    let t_min: Vec<f64> = ts.time.iter().map(|t| t / 60.0).collect();
+    let sum = &run.summary;
+    let mut top = LinePlot::new(
+        &format!(
+            "Fig. 3.16 — Hs = 1.5 m, Te = 11 s, controlled q_m (G = 0.6e-6 s/kg): p̄1 = {:.1} bar, \
+             p̄2 = {:.1} bar",
+            sum.p1_mean / 1e5,
+            sum.p2_mean / 1e5
+        ),
+        "t (min)",
+        "gas pressure (bar)",
+    );
+    top.series
+        .push(Series::line("p1 (HP)", t_min.clone(), col("p1_bar")).with_colour(1));
+    top.series
+        .push(Series::line("p2 (LP)", t_min.clone(), col("p2_bar")).with_colour(2));
+    top.legend = Legend::LowerRight;
+    let mut bottom = LinePlot::new(
+        &format!(
+            "P̄/Hs² = {:.2}, P̄m/Hs² = {:.2} kW/m² (chapter 10.21, 10.25), σ(Pm) = {:.1} %",
+            sum.mean_power / hs / hs / 1e3,
+            sum.machine_power / hs / hs / 1e3,
+            100.0 * sum.machine_power_std_ratio()
+        ),
+        "t (min)",
+        "power / Hs² (kW/m²)",
+    );
+    let scale = 1.0 / (hs * hs * 1e3);
+    // P(t) = Φ|ξ'| is a train of spikes (zero while held); thick polylines through it draw
+    // mitre artefacts, so show its exact 10-s means, from the absorbed-energy state.
+    let block: f64 = 10.0;
+    let stride = ((block / 0.1).round() as usize / every).max(1);
+    let e = &ts.pto_states[1];
+    let (mut tb, mut pb) = (Vec::new(), Vec::new());
+    let mut k = 0;
+    while k + stride < ts.len() {
+        let dt = ts.time[k + stride] - ts.time[k];
+        tb.push(0.5 * (ts.time[k] + ts.time[k + stride]) / 60.0);
+        pb.push((e[k + stride] - e[k]) / dt * scale);
+        k += stride;
+    }
+    bottom
+        .series
+        .push(Series::line("P(t)/Hs², 10-s means", tb, pb).with_colour(0));
+    bottom.series.push(
+        Series::line(
+            "Pm(t)/Hs²",
+            t_min,
+            col("machine_power_W").iter().map(|p| p * scale).collect(),
+        )
+        .with_colour(2)
+        .with_stroke(Stroke::Dashed),
+    );
+    Ok(vec![FigureOutput {
+        stem: "fig3_16".into(),
+        panels: vec![top, bottom],
+        size: (1000, 900),
+    }])
+}
+
+/// Figs 3.17–3.19: regular waves Aw = 0.667 m, T = 9 s: G_opt and ξ_max/Aw (3.17), P (3.18)
+/// and p̄1 (3.19) against R, G optimised for each R.
+pub fn build_3_17_19(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
+    let s = setup()?;
+    let (dur, warm) = if opts.quick {
+        (900.0, 300.0)
+    } else {
+        (2100.0, 300.0)
+    };
+    let sm = sim(&s, &regular(), dur, warm, stride_for(warm, dur))?;
+    let rs: Vec<f64> = if opts.quick {
+        vec![1.0, 4.0, 16.0]
+    } else {
+        vec![
+            1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 20.0, 24.0, 32.0,
+        ]
+    };
+    let base = HydraulicConfig::chapter_3_7_6(1e-6, 1.0, V0_LATCHING)?;
+    let search = GSearch {
+        g_lo: 0.3e-6,
+        g_hi: 40e-6,
+        rel_tol: if opts.quick { 2e-2 } else { 2e-3 },
+    };
+    let opt = optimize_g_over_r(&sm, &base, &rs, &search, &thermal(opts), None)?;
+    let g: Vec<f64> = opt.iter().map(|o| o.g * 1e6).collect();
+    let xi: Vec<f64> = opt
+        .iter()
+        .map(|o| o.summary.max_displacement / AW)
+        .collect();
+    let pw: Vec<f64> = opt.iter().map(|o| o.summary.mean_power / 1e3).collect();
+    let p1: Vec<f64> = opt.iter().map(|o| o.summary.p1_mean / 1e5).collect();
+    let mut f17 = LinePlot::new(
+        "Fig. 3.17 — regular waves Aw = 0.667 m, T = 9 s: optimal G and ξmax/Aw",
+        "latching parameter R",
+        "G_opt × 10⁶ (s/kg), ξmax/Aw",
+    );
+    f17.series
+        .push(Series::line("G_opt × 10⁶ (s/kg)", rs.clone(), g).with_colour(0));
+    f17.series.push(
+        Series::line("ξmax/Aw", rs.clone(), xi)
+            .with_colour(1)
+            .with_stroke(Stroke::Dashed),
+    );
+    f17.legend = Legend::UpperLeft;
+    let mut f18 = LinePlot::new(
+        "Fig. 3.18 — mean absorbed power, G optimised for each R (bound ρg³Aw²/4ω³ = 316 kW)",
+        "latching parameter R",
+        "P (kW)",
+    );
+    f18.series
+        .push(Series::line("P", rs.clone(), pw).with_colour(0));
+    f18.legend = Legend::None;
+    let mut f19 = LinePlot::new(
+        "Fig. 3.19 — mean HP gas pressure, G optimised for each R",
+        "latching parameter R",
+        "p̄1 (bar)",
+    );
+    f19.series.push(Series::line("p1", rs, p1).with_colour(0));
+    f19.legend = Legend::None;
+    Ok(vec![
+        FigureOutput::single("fig3_17", f17),
+        FigureOutput::single("fig3_18", f18),
+        FigureOutput::single("fig3_19", f19),
+    ])
+}
+
+/// Excitation (×10, MN), velocity and displacement panels of a run over `[t0, t1]`, scaled
+/// by `scale` (1 for regular waves, 1/Hs for irregular).
+fn series_panels(
+    run: &HydraulicRun,
+    title: &str,
+    t0: f64,
+    t1: f64,
+    scale: f64,
+    unit: &str,
+) -> Vec<LinePlot> {
+    let ts = &run.result.series;
+    let idx: Vec<usize> = (0..ts.len())
+        .filter(|&k| ts.time[k] >= t0 && ts.time[k] <= t1)
+        .collect();
+    let t: Vec<f64> = idx.iter().map(|&k| ts.time[k]).collect();
+    let pick = |v: &Vec<f64>, f: f64| -> Vec<f64> { idx.iter().map(|&k| v[k] * f).collect() };
+    let (vlab, xlab) = if unit.is_empty() {
+        ("dξ/dt (m/s)".to_string(), "ξ (m)".to_string())
+    } else {
+        (format!("(dξ/dt)/{unit} (1/s)"), format!("ξ/{unit}"))
+    };
+    let mut top = LinePlot::new(title, "t (s)", &format!("{vlab}, 10 × fe (MN)"));
+    top.series
+        .push(Series::line(vlab.clone(), t.clone(), pick(&ts.velocity[0], scale)).with_colour(0));
+    top.series.push(
+        Series::line(
+            "10 × fe (MN)",
+            t.clone(),
+            pick(&ts.excitation[0], 10.0 / 1e6),
+        )
+        .with_colour(2)
+        .with_stroke(Stroke::Dashed),
+    );
+    let mut bottom = LinePlot::new("", "t (s)", &xlab);
+    bottom
+        .series
+        .push(Series::line(xlab.clone(), t, pick(&ts.position[0], scale)).with_colour(1));
+    bottom.legend = Legend::None;
+    vec![top, bottom]
+}
+
+/// Figs 3.20 and 3.21: regular waves, R = 1, G = 0.86e-6 and R = 16, G = 7.7e-6.
+pub fn build_3_20_21(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
+    let s = setup()?;
+    let (dur, warm) = if opts.quick {
+        (900.0, 300.0)
+    } else {
+        (2100.0, 300.0)
+    };
+    let sm = sim(&s, &regular(), dur, warm, 1)?;
+    let mut out = Vec::new();
+    for (stem, r, g, p_ch) in [
+        ("fig3_20", 1.0, 0.86e-6, 55.0),
+        ("fig3_21", 16.0, 7.7e-6, 206.1),
+    ] {
+        let cfg = HydraulicConfig::chapter_3_7_6(g, r, V0_LATCHING)?;
+        let run = run_hydraulic(&sm, &cfg, 0, 1, &thermal(opts))?;
+        let title = format!(
+            "Fig. {} — regular waves, R = {r}, G = {:.2}e-6 s/kg: P = {:.1} kW (chapter {p_ch})",
+            &stem[3..].replace('_', "."),
+            g * 1e6,
+            run.summary.mean_power / 1e3
+        );
+        out.push(FigureOutput {
+            stem: stem.into(),
+            panels: series_panels(&run, &title, warm + 300.0, warm + 360.0, 1.0, ""),
+            size: (1000, 800),
+        });
+    }
+    Ok(out)
+}
+
+/// Figs 3.22–3.24: P/Hs² against G for several R, irregular Hs = 2 m, Te = 7, 9, 11 s.
+pub fn build_3_22_24(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
+    let s = setup()?;
+    let hs = 2.0;
+    let dur = if opts.quick { 600.0 } else { 1800.0 };
+    let rs: Vec<f64> = if opts.quick {
+        vec![1.0, 16.0]
+    } else {
+        vec![1.0, 2.0, 4.0, 8.0, 16.0]
+    };
+    let ng = if opts.quick { 4 } else { 12 };
+    let gs: Vec<f64> = (0..ng)
+        .map(|k| 0.3e-6 * (20.0f64 / 0.3).powf(k as f64 / (ng - 1) as f64))
+        .collect();
+    let base = HydraulicConfig::chapter_3_7_6(1e-6, 1.0, V0_LATCHING)?;
+    let mut out = Vec::new();
+    for (stem, te) in [("fig3_22", 7.0), ("fig3_23", 9.0), ("fig3_24", 11.0)] {
+        let sm = sim(&s, &pm(hs, te)?, dur, 0.0, stride_for(0.0, dur))?;
+        let grid = grid_r_g(&sm, &base, &rs, &gs, &thermal(opts), None)?;
+        let mut p = LinePlot::new(
+            &format!(
+                "Fig. {} — irregular waves Hs = 2 m, Te = {te} s, 30 min: P/Hs² against G",
+                &stem[3..].replace('_', ".")
+            ),
+            "G × 10⁶ (s/kg)",
+            "P/Hs² (kW/m²)",
+        );
+        for (i, (r, row)) in rs.iter().zip(&grid).enumerate() {
+            p.series.push(
+                Series::line(
+                    format!("R = {r}"),
+                    gs.iter().map(|g| g * 1e6).collect(),
+                    row.iter().map(|s| s.mean_power / hs / hs / 1e3).collect(),
+                )
+                .with_colour(i),
+            );
+        }
+        out.push(FigureOutput::single(stem, p));
+    }
+    Ok(out)
+}
+
+/// Figs 3.25 and 3.26: irregular waves Te = 9 s, R = 1, G = 0.7e-6 and R = 16, G = 4.2e-6.
+pub fn build_3_25_26(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
+    let s = setup()?;
+    let hs = 2.0;
+    let dur = if opts.quick { 600.0 } else { 1800.0 };
+    let sm = sim(&s, &pm(hs, 9.0)?, dur, 0.0, 1)?;
+    let mut out = Vec::new();
+    for (stem, r, g, p_ch) in [
+        ("fig3_25", 1.0, 0.7e-6, 10.3),
+        ("fig3_26", 16.0, 4.2e-6, 28.5),
+    ] {
+        let cfg = HydraulicConfig::chapter_3_7_6(g, r, V0_LATCHING)?;
+        let run = run_hydraulic(&sm, &cfg, 0, 1, &thermal(opts))?;
+        let title = format!(
+            "Fig. {} — irregular, Te = 9 s, R = {r}, G = {:.1}e-6 s/kg: P/Hs² = {:.2} kW/m² \
+             (chapter {p_ch})",
+            &stem[3..].replace('_', "."),
+            g * 1e6,
+            run.summary.mean_power / hs / hs / 1e3
+        );
+        out.push(FigureOutput {
+            stem: stem.into(),
+            panels: series_panels(&run, &title, 300.0, 450.0, 1.0 / hs, "Hs"),
+            size: (1000, 800),
+        });
+    }
+    Ok(out)
+}
