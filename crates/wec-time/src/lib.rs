@@ -18,6 +18,7 @@
 //! * [`freq`] — frequency-domain power (3.30)/(3.63) for comparison;
 //! * [`hydraulic`] — the hydraulic PTO of §3.7.
 
+#![warn(missing_docs)]
 // Dense small-matrix loops read best with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
