@@ -981,6 +981,8 @@ impl<'a> Runner<'a> {
                 self.a[i] = s;
             }
         }
+        // A plain loop: for the typical n of 1–12, memcpy calls cost more than the copy.
+        #[allow(clippy::manual_memcpy)]
         for i in 0..n {
             dy[i] = v[i];
             dy[n + i] = self.a[i];
