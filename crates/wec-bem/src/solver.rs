@@ -481,12 +481,19 @@ fn build_geometry(problem: &Problem) -> Result<(Geometry, Vec<Hydrostatics>), Be
                     )));
                 }
             }
-            SymmetricMesh {
-                part: l.clone(),
-                symmetry,
+            // Only the centroids are used (collocation points): they must lie in the stored
+            // region; their images under the symmetry give the whole lid.
+            let tol = 1e-6 * l.size().max(1e-300);
+            if let Some(p) = panels
+                .iter()
+                .find(|p| !symmetry.in_fundamental_region(&p.centroid, tol))
+            {
+                return Err(BemError::Mesh(format!(
+                    "lid of body '{}': the panel centroid ({:.4}, {:.4}, {:.4}) lies outside \
+                     the region stored for the symmetry {symmetry:?}",
+                    body.name, p.centroid.x, p.centroid.y, p.centroid.z
+                )));
             }
-            .check_region()
-            .map_err(|e| BemError::Mesh(format!("lid of body '{}': {e}", body.name)))?;
             lid_points.extend(panels.iter().map(|p| p.centroid));
         }
     }
@@ -734,27 +741,77 @@ fn factor_blocks(
         });
     }
     let (nr, nb) = (mats[0].0.nrows(), mats[0].0.ncols());
-    let blocks = (0..order)
+    let (s_hat, a_hat) = character_blocks(geo, &mats, needed);
+    drop(mats);
+    let blocks = s_hat
         .into_par_iter()
-        .map(|chi| {
-            if !needed[chi] {
-                return Ok(None);
+        .zip(a_hat)
+        .map(|(s, a)| match (s, a) {
+            (Some(s), Some(a)) => factor(s, a, Par::Seq).map(Some),
+            _ => Ok(None),
+        })
+        .collect::<Result<Vec<_>, BemError>>()?;
+    debug_assert!(blocks
+        .iter()
+        .flatten()
+        .all(|b| b.1.nrows() == nr && b.1.ncols() == nb));
+    Ok(Factored { blocks })
+}
+
+/// `M̂_χ = Σ_k χ(k) M_k` for the `S` and `A` matrices of every needed character. For an
+/// `n`-fold rotation this is an (unnormalised inverse) DFT over the group index, done with
+/// an FFT for every matrix entry: `O(n log n)` instead of `O(n²)` per entry.
+#[allow(clippy::type_complexity)]
+fn character_blocks(
+    geo: &Geometry,
+    mats: &[(Mat<C>, Mat<C>)],
+    needed: &[bool],
+) -> (Vec<Option<Mat<C>>>, Vec<Option<Mat<C>>>) {
+    let order = geo.order;
+    let (nr, nb) = (mats[0].0.nrows(), mats[0].0.ncols());
+    let alloc = |_| Mat::<C>::zeros(nr, nb);
+    let mut s_hat: Vec<Mat<C>> = (0..order).map(alloc).collect();
+    let mut a_hat: Vec<Mat<C>> = (0..order).map(alloc).collect();
+    if let Symmetry::Rotation(n) = geo.symmetry {
+        let fft = rustfft::FftPlanner::<f64>::new().plan_fft_inverse(n);
+        let mut buf = vec![C::new(0.0, 0.0); n];
+        let mut scratch = vec![C::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+        for j in 0..nb {
+            for i in 0..nr {
+                for (which, out) in [(0usize, &mut s_hat), (1, &mut a_hat)] {
+                    for (k, m) in mats.iter().enumerate() {
+                        buf[k] = if which == 0 { m.0[(i, j)] } else { m.1[(i, j)] };
+                    }
+                    fft.process_with_scratch(&mut buf, &mut scratch);
+                    for (l, o) in out.iter_mut().enumerate() {
+                        o[(i, j)] = buf[l];
+                    }
+                }
             }
-            let mut s = Mat::<C>::zeros(nr, nb);
-            let mut a = Mat::<C>::zeros(nr, nb);
+        }
+    } else {
+        for chi in 0..order {
+            if !needed[chi] {
+                continue;
+            }
             for (k, (sk, ak)) in mats.iter().enumerate() {
                 let c = geo.symmetry.character(chi, k);
                 for j in 0..nb {
                     for i in 0..nr {
-                        s[(i, j)] += c * sk[(i, j)];
-                        a[(i, j)] += c * ak[(i, j)];
+                        s_hat[chi][(i, j)] += c * sk[(i, j)];
+                        a_hat[chi][(i, j)] += c * ak[(i, j)];
                     }
                 }
             }
-            factor(s, a, Par::Seq).map(Some)
-        })
-        .collect::<Result<Vec<_>, BemError>>()?;
-    Ok(Factored { blocks })
+        }
+    }
+    let keep = |v: Vec<Mat<C>>| {
+        v.into_iter()
+            .zip(needed)
+            .map(|(m, &n)| if n { Some(m) } else { None })
+            .collect()
+    };
+    (keep(s_hat), keep(a_hat))
 }
 
 fn check_finite(a: &Mat<C>) -> Result<(), BemError> {
@@ -994,10 +1051,22 @@ fn solve_frequency(
         phi_pts.push(pts);
     }
     let needed = characters_needed(geo, &rhs);
+    let t0 = Instant::now();
     let mats = assemble(geo, cache, &kernel, geo.nl > 0);
+    let t1 = Instant::now();
     let par = if par_inner { Par::rayon(0) } else { Par::Seq };
     let fac = factor_blocks(geo, mats, &needed, par)?;
+    let t2 = Instant::now();
     let phi = fac.solve(geo, &rhs);
+    let t3 = Instant::now();
+    if std::env::var_os("WEC_BEM_PROFILE").is_some() {
+        eprintln!(
+            "omega {omega:.3} assemble {:?} factor {:?} solve {:?}",
+            t1 - t0,
+            t2 - t1,
+            t3 - t2
+        );
+    }
 
     let area: Vec<f64> = (0..nf).map(|f| geo.full(f).0.area).collect();
     let integrate = |v: &[C], i: usize| -> C {

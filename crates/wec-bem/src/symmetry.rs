@@ -155,6 +155,40 @@ impl SymmetricMesh {
         }
     }
 
+    /// The stored part of a whole mesh `full` that has the symmetry: the panels whose
+    /// centroids lie in the fundamental region (strictly inside it, or on its boundary
+    /// planes only for panels that the images do not duplicate). Errors when the whole
+    /// rebuilt from that part does not have as many panels as `full` (the mesh is not
+    /// symmetric, or panels straddle a symmetry plane).
+    pub fn from_full(full: &Mesh, symmetry: Symmetry) -> Result<SymmetricMesh, BemError> {
+        let symmetry = symmetry.validated()?;
+        let tol = 1e-9 * full.size().max(1e-300);
+        let panels = full.panels()?;
+        let keep: Vec<_> = full
+            .faces
+            .iter()
+            .zip(&panels)
+            .filter(|(_, p)| symmetry.in_fundamental_region(&p.centroid, tol))
+            .map(|(f, _)| *f)
+            .collect();
+        let part = Mesh {
+            vertices: full.vertices.clone(),
+            faces: keep,
+        };
+        let part = part.compacted().merged_vertices(tol);
+        let s = SymmetricMesh { part, symmetry };
+        if s.part.n_panels() * symmetry.order() != full.n_panels() {
+            return Err(BemError::Mesh(format!(
+                "the mesh is not {symmetry:?}-symmetric with panels inside the fundamental \
+                 region: {} panels selected × {} ≠ {} panels",
+                s.part.n_panels(),
+                symmetry.order(),
+                full.n_panels()
+            )));
+        }
+        Ok(s)
+    }
+
     /// The whole mesh: the images of the part under every group element, element-major
     /// (panel `g · N + i` is element `g` applied to part panel `i`), vertices merged.
     pub fn full(&self) -> Mesh {
@@ -197,6 +231,19 @@ mod tests {
 
     /// The characters are multiplicative and orthogonal, and the elements compose like the
     /// group they represent (χ(g h) = χ(g) χ(h) with the composition of the matrices).
+    #[test]
+    fn part_of_a_symmetric_box_rebuilds_it() {
+        let b = crate::mesh::generate::rectangular_box(2.0, 1.0, 0.5, 4, 2, 2).unwrap();
+        let q = SymmetricMesh::from_full(&b, Symmetry::MirrorXY).unwrap();
+        assert_eq!(q.part.n_panels() * 4, b.n_panels());
+        q.check_region().unwrap();
+        let v = q.full().check(&[]).unwrap().volume;
+        assert!((v - 1.0).abs() < 1e-12);
+        // An odd number of panels across cannot be split.
+        let odd = crate::mesh::generate::rectangular_box(2.0, 1.0, 0.5, 3, 2, 2).unwrap();
+        assert!(SymmetricMesh::from_full(&odd, Symmetry::MirrorX).is_err());
+    }
+
     #[test]
     fn characters_are_homomorphisms_and_orthogonal() {
         for sym in [

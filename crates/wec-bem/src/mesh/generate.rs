@@ -512,33 +512,106 @@ pub fn lid_from_section(mesh: &Mesh, z: f64, n_rings: usize) -> Result<Mesh, Bem
     }
     let mut polys = Vec::new();
     for l in loops {
-        // Orient the loop counter-clockwise seen from above.
-        let c = l.iter().sum::<Point>() / l.len() as f64;
-        let area: f64 = (0..l.len())
-            .map(|k| {
-                let (p, q) = (l[k] - c, l[(k + 1) % l.len()] - c);
-                0.5 * (p.x * q.y - p.y * q.x)
-            })
-            .sum();
-        let l: Vec<Point> = if area < 0.0 {
-            l.into_iter().rev().collect()
-        } else {
-            l
-        };
-        let ring = |m: usize, k: usize| c + (l[k % l.len()] - c) * (m as f64 / n_rings as f64);
-        for k in 0..l.len() {
-            polys.push(vec![c, ring(1, k), ring(1, k + 1)]);
-            for m in 1..n_rings {
-                polys.push(vec![
-                    ring(m, k),
-                    ring(m + 1, k),
-                    ring(m + 1, k + 1),
-                    ring(m, k + 1),
-                ]);
-            }
-        }
+        fill_star(&l, n_rings, &mut polys);
     }
     Ok(Mesh::from_polygons(&polys))
+}
+
+/// An interior free-surface lid at z = 0 for any body whose waterline loops are star-shaped
+/// about their centroids: the loops of waterline edges (edges at z = 0 used by one panel)
+/// are filled by `n_rings` rings of panels; normals point up. Every loop is filled, so a
+/// body with a moonpool would get a "lid" on the moonpool's free surface, which is fluid:
+/// use an axisymmetric lid ([`Axisymmetric::lid`]) or none for such bodies.
+pub fn lid_from_waterline(mesh: &Mesh, n_rings: usize) -> Result<Mesh, BemError> {
+    require_count("lid rings", n_rings, 1)?;
+    let tol = 1e-6 * mesh.size().max(1e-300);
+    let m = mesh.merged_vertices(tol);
+    let mut count: std::collections::HashMap<(usize, usize), (usize, usize, usize)> =
+        std::collections::HashMap::new();
+    for f in &m.faces {
+        let idx = f.indices();
+        for k in 0..idx.len() {
+            let (a, b) = (idx[k], idx[(k + 1) % idx.len()]);
+            let key = (a.min(b), a.max(b));
+            let e = count.entry(key).or_insert((0, a, b));
+            e.0 += 1;
+        }
+    }
+    // Waterline edges, oriented as their panel traverses them.
+    let mut next: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
+    for &(c, a, b) in count.values() {
+        if c == 1 && m.vertices[a].z.abs() <= tol && m.vertices[b].z.abs() <= tol {
+            next.insert(a, b);
+        }
+    }
+    if next.is_empty() {
+        return Err(BemError::Mesh(
+            "the mesh has no waterline (no open edges at z = 0): no lid".into(),
+        ));
+    }
+    let mut loops = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    let mut starts: Vec<usize> = next.keys().copied().collect();
+    starts.sort_unstable();
+    for s in starts {
+        if seen.contains(&s) {
+            continue;
+        }
+        let mut l = vec![s];
+        seen.insert(s);
+        let mut v = s;
+        loop {
+            let Some(&w) = next.get(&v) else {
+                return Err(BemError::Mesh("the waterline is not a closed curve".into()));
+            };
+            if w == s {
+                break;
+            }
+            if !seen.insert(w) {
+                return Err(BemError::Mesh("the waterline crosses itself".into()));
+            }
+            l.push(w);
+            v = w;
+        }
+        loops.push(
+            l.iter()
+                .map(|&i| Point::new(m.vertices[i].x, m.vertices[i].y, 0.0))
+                .collect::<Vec<_>>(),
+        );
+    }
+    let mut polys = Vec::new();
+    for l in loops {
+        fill_star(&l, n_rings, &mut polys);
+    }
+    Ok(Mesh::from_polygons(&polys))
+}
+
+/// Fill a closed loop, star-shaped about its vertex centroid, with rings of panels facing up.
+fn fill_star(l: &[Point], n_rings: usize, polys: &mut Vec<Vec<Point>>) {
+    let c = l.iter().sum::<Point>() / l.len() as f64;
+    let area: f64 = (0..l.len())
+        .map(|k| {
+            let (p, q) = (l[k] - c, l[(k + 1) % l.len()] - c);
+            0.5 * (p.x * q.y - p.y * q.x)
+        })
+        .sum();
+    let l: Vec<Point> = if area < 0.0 {
+        l.iter().rev().copied().collect()
+    } else {
+        l.to_vec()
+    };
+    let ring = |m: usize, k: usize| c + (l[k % l.len()] - c) * (m as f64 / n_rings as f64);
+    for k in 0..l.len() {
+        polys.push(vec![c, ring(1, k), ring(1, k + 1)]);
+        for m in 1..n_rings {
+            polys.push(vec![
+                ring(m, k),
+                ring(m + 1, k),
+                ring(m + 1, k + 1),
+                ring(m, k + 1),
+            ]);
+        }
+    }
 }
 
 /// Closed loops of the intersection of the mesh with the plane `z = z0`.
@@ -652,6 +725,17 @@ mod tests {
         let area: f64 = lid.panels().unwrap().iter().map(|p| p.area).sum();
         let exact = 0.5 * 16.0 * (TAU / 16.0).sin() * (1.0 - 0.16);
         assert!((area - exact).abs() < 1e-12);
+        // A generic lid from the waterline of a box.
+        let b = rectangular_box(2.0, 1.0, 1.0, 4, 2, 2).unwrap();
+        let lid = lid_from_waterline(&b, 2).unwrap();
+        let area: f64 = lid
+            .panels()
+            .unwrap()
+            .iter()
+            .map(|p| p.area * p.normal.z)
+            .sum();
+        assert!((area - 2.0).abs() < 1e-12, "{area}");
+        assert!(lid.vertices.iter().all(|v| v.z == 0.0));
         // A generic lid from the section of a box.
         let b = rectangular_box(2.0, 1.0, 1.0, 4, 2, 2).unwrap();
         let lid = lid_from_section(&b, -0.25, 3).unwrap();

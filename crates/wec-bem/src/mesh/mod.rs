@@ -480,6 +480,31 @@ impl Mesh {
         Mesh { vertices, faces }
     }
 
+    /// The mesh without the vertices no face uses.
+    pub fn compacted(&self) -> Mesh {
+        let mut map = vec![usize::MAX; self.vertices.len()];
+        let mut vertices = Vec::new();
+        let faces = self
+            .faces
+            .iter()
+            .map(|f| {
+                let idx: Vec<usize> = f
+                    .indices()
+                    .iter()
+                    .map(|&k| {
+                        if map[k] == usize::MAX {
+                            map[k] = vertices.len();
+                            vertices.push(self.vertices[k]);
+                        }
+                        map[k]
+                    })
+                    .collect();
+                Face::from_indices(&idx).expect("a face keeps its vertices")
+            })
+            .collect();
+        Mesh { vertices, faces }
+    }
+
     /// The part of the mesh below `z = 0`: faces crossing the free surface are cut
     /// (Sutherland–Hodgman against the half-space z ≤ 0) and faces above it removed. Cut
     /// polygons with 5 vertices become a quadrilateral and a triangle. Vertices within
