@@ -431,3 +431,64 @@ fn ex33_example_reaches_the_power_bound() {
     let p = num(&v, &["ptos", "pto", "mean_power"]);
     assert!((p / p_max - 1.0).abs() < 5e-3, "P/Pmax = {}", p / p_max);
 }
+
+/// A one-body time-domain case equals `wec time` exactly (regular and irregular).
+#[test]
+fn one_body_time_domain_case_equals_wec_time_exactly() {
+    let reg = write_case(
+        "onebody-td-reg",
+        &format!(
+            "{HEMI}\n[waves]\nkind = \"regular\"\nperiod = 9.0\namplitude = 1.0\n\n[analysis]\n\
+             domain = \"time\"\ndt = 0.1\nduration = 400.0\nramp = 50.0\n"
+        ),
+    );
+    let r = json_of(&["run", reg.to_str().unwrap(), "--json"]);
+    let t = json_of(&[
+        "time",
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--damping",
+        "40000",
+        "--duration",
+        "400",
+        "--ramp",
+        "50",
+        "--json",
+    ]);
+    assert_eq!(r["ptos"]["pto"]["mean_power"], t["mean_power"]);
+    assert_eq!(r["time_domain"]["averaging_start"], t["averaging_start"]);
+    let irr = write_case(
+        "onebody-td-irr",
+        &format!(
+            "{HEMI}\n[waves]\nkind = \"irregular\"\nspectrum = \"pm\"\nhs = 2.0\nte = 9.0\n\n\
+             [analysis]\ndomain = \"time\"\nradiation = \"state-space\"\nduration = 900.0\n\
+             ramp = 50.0\n"
+        ),
+    );
+    let r = json_of(&["run", irr.to_str().unwrap(), "--json"]);
+    let t = json_of(&[
+        "time",
+        "--radius",
+        "5",
+        "--spectrum",
+        "pm",
+        "--hs",
+        "2",
+        "--te",
+        "9",
+        "--damping",
+        "40000",
+        "--radiation",
+        "state-space",
+        "--duration",
+        "900",
+        "--ramp",
+        "50",
+        "--json",
+    ]);
+    assert_eq!(r["ptos"]["pto"]["mean_power"], t["mean_power"]);
+}

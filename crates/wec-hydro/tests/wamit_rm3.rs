@@ -329,3 +329,21 @@ fn missing_file_is_an_io_error_naming_it() {
     let e = read_excitation(&p, &Scales::default(), 6).unwrap_err();
     assert!(matches!(e, HydroError::Parse { line: 1, .. }), "{e}");
 }
+
+/// The same identities through `wec_hydro::checks` (its scalings: asymmetry over √(S_ii S_jj)
+/// with S the largest diagonal over ω and A(∞); Haskind residual over each DOF's peak).
+#[test]
+fn rm3_identities_through_the_checks_module() {
+    use wec_hydro::checks::{haskind_check, symmetry_check, HeadingCoverage};
+    let d = rm3().select_dofs(|dof| dof.mode == Mode::Heave);
+    let s = symmetry_check(&d, &d.omega).unwrap();
+    println!("heave-pair reciprocity, all frequencies and A(inf): {s:?}");
+    assert!(s.worst < 1e-2, "{s:?}");
+    let band: Vec<f64> = d.omega.iter().copied().filter(|&w| in_band(w)).collect();
+    let h = haskind_check(&d, &band, &HeadingCoverage::from_data(&d)).unwrap();
+    println!(
+        "Haskind, heave of float and spar, T = 3-25 s: worst {:.2e}",
+        h.worst
+    );
+    assert!(h.worst < 1e-2, "{}", h.worst);
+}

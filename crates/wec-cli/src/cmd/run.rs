@@ -9,7 +9,9 @@ use nalgebra::DMatrix;
 use serde_json::{json, Map, Value};
 use wec_freq::{wave_power_per_metre, Device};
 use wec_hydro::Hydrodynamics;
-use wec_time::{Averaging, RadiationMethod, Simulation, SimulationConfig, WaveInput};
+use wec_time::{
+    Averaging, MemoryFunctions, RadiationMethod, Simulation, SimulationConfig, WaveInput,
+};
 use wec_waves::components::WaveComponents;
 
 use crate::case::{self, Case, Domain, PtoOptimize, Radiation, Waves};
@@ -84,7 +86,21 @@ pub fn run(a: &RunArgs) -> Result<Report> {
         Domain::Frequency => (frequency(&case)?, Map::new()),
         Domain::Time(_) => time(&case)?,
     };
-    Ok(report(&case, &stats, extra))
+    let warnings: Vec<String> = extra
+        .get("time_domain")
+        .and_then(|t| t.get("warnings"))
+        .and_then(|w| w.as_array())
+        .map(|a| {
+            a.iter()
+                .filter_map(|x| x.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut r = report(&case, &stats, extra);
+    for w in warnings {
+        r.warn(w);
+    }
+    Ok(r)
 }
 
 /// Apply the `optimize` settings of the PTOs, in order (each given the ones before it).
@@ -303,8 +319,9 @@ fn report(case: &Case, s: &Stats, extra: Map<String, Value>) -> Report {
 /// coupling switch), all linear PTOs (relative ones along `e_i − e_j`, (3.70)) and mooring
 /// dampers as one damping/stiffness matrix pair, moorings' springs as extra stiffness.
 ///
-/// Statistics: mean PTO power over the solver's averaging window (after the ramp and one
-/// memory window, whole wave periods or whole repeat periods `2π/Δω`); in a regular wave the
+/// Statistics: mean PTO power over the solver's averaging window (as `wec time`: after the
+/// ramp and the longer of one memory window and a quarter of the run (≤ 300 s), shortened to
+/// whole wave periods or whole repeat periods `2π/Δω`); in a regular wave the
 /// amplitudes are first harmonics at the wave frequency over the last whole wave periods
 /// after the ramp, in a sea `2σ`; standard deviations over all samples after the ramp.
 pub fn time(case: &Case) -> Result<(Stats, Map<String, Value>)> {
@@ -339,7 +356,8 @@ pub fn time(case: &Case) -> Result<(Stats, Map<String, Value>)> {
             Radiation::StateSpace => RadiationMethod::StateSpace,
         },
         ramp: (ts.ramp > 0.0).then_some(ts.ramp),
-        averaging: Averaging::WholePeriodsAfter(ts.ramp),
+        // As `wec time`: after the ramp and the start-up transient, whole (repeat) periods.
+        averaging: Averaging::Auto,
         additional_stiffness: sys
             .mooring_stiffness
             .iter()
@@ -347,7 +365,8 @@ pub fn time(case: &Case) -> Result<(Stats, Map<String, Value>)> {
             .then(|| sys.mooring_stiffness.clone()),
         ..SimulationConfig::default()
     };
-    let sim = Simulation::new(asm, &WaveInput::Components(components), &config)
+    let memory = MemoryFunctions::compute(asm, &config.memory).context("memory functions")?;
+    let sim = Simulation::with_memory(asm, &memory, &WaveInput::Components(components), &config)
         .context("setting up the time-domain run")?;
     let res = sim.run(&pto).context("time-domain run")?;
     let series = &res.series;
@@ -437,7 +456,7 @@ pub fn time(case: &Case) -> Result<(Stats, Map<String, Value>)> {
             "steps": res.summary.steps,
             "mean_absorbed_power": res.summary.mean_absorbed_power,
             "frequency_domain_power": res.summary.frequency_domain_power,
-            "warnings": res.warnings.iter().chain(sim.warnings()).map(|w| w.to_string()).collect::<Vec<_>>(),
+            "warnings": res.warnings.iter().map(|w| w.message.clone()).collect::<Vec<_>>(),
             "csv": ts.csv.as_ref().map(|p| p.display().to_string()),
         }),
     );

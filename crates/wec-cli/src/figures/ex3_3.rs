@@ -423,9 +423,11 @@ pub fn table(t_star: &[f64], res: Resolution) -> Result<Vec<Row>> {
 }
 
 /// Radius [m] of the shipped example `examples/ex33.toml`.
+#[cfg(test)] // generates the shipped example data (test `write_example`)
 pub const EXAMPLE_RADIUS: f64 = 5.0;
 
 /// Frequencies [rad/s] of the example's data: T* = 3 … 14 in steps of 0.1 for radius `a`.
+#[cfg(test)] // generates the shipped example data (test `write_example`)
 pub fn example_omegas(a: f64) -> Vec<f64> {
     (0..=110)
         .map(|i| 2.0 * PI / (3.0 + 0.1 * i as f64) * (G / a).sqrt())
@@ -436,6 +438,7 @@ pub fn example_omegas(a: f64) -> Vec<f64> {
 /// `examples/data/ex33-a5.json` for a = 5 m): float heave from the BEM, body 2 with
 /// `A22 = 0.6897πρb³`, `B22 = 0`, no coupling, `F_e,2 = 0`; the mass of body 2 is left zero
 /// (the case file sets `m2 = ρπb²d`).
+#[cfg(test)] // generates the shipped example data (test `write_example`)
 pub fn example_hydro(a: f64, omegas: &[f64]) -> Result<HydroData> {
     let float = float_hydro(a, D_BEM * a, omegas, Resolution::standard())?;
     let mut h = TwoBody::new(a, &float.select_dofs(|d| d.body == 0))?.hydro;
@@ -718,6 +721,52 @@ mod tests {
             }
         }
         assert_eq!(shipped.added_mass[0][(1, 1)], fresh.added_mass[0][(1, 1)]);
+    }
+
+    /// How good are the exercise's simplifications at the optimum? The full two-body BEM
+    /// (body 2's bottom at the optimal d, its excitation, radiation and coupling included)
+    /// with the simplified model's optimal (d, C):
+    /// `cargo test --release -p wec-cli --bin wec full_bem_at_optimum -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "prints a comparison for docs/ex3_3.md"]
+    fn full_bem_at_optimum() {
+        let ts = [7.9, 8.0, 9.0, 10.0, 11.0, 12.0, 14.0];
+        let w: Vec<f64> = ts.iter().map(|t| 2.0 * PI / t * G.sqrt()).collect();
+        let f = float_hydro(1.0, D_BEM, &w, Resolution::standard()).unwrap();
+        let m = TwoBody::new(1.0, &f.select_dofs(|d| d.body == 0)).unwrap();
+        for (&t, &wk) in ts.iter().zip(&w) {
+            let o = m.optimum(wk, 200.0).unwrap();
+            let full = float_hydro(1.0, o.d, &[wk], Resolution::standard()).unwrap();
+            let mut b = AssemblyBuilder::new();
+            let s = b.data_source(full.clone());
+            let mut fl = BodySpec::new("float", s, 0, &[Mode::Heave]);
+            fl.mass = BodyMass::Scalar(m.hydro.mass[(0, 0)]);
+            let mut col = BodySpec::new("column", s, 1, &[Mode::Heave]);
+            col.mass = BodyMass::Scalar(m.m2(o.d));
+            b.body(fl).body(col);
+            let asm = b.build().unwrap();
+            let pto = asm
+                .relative_pto("pto", "float", "column", Mode::Heave, o.c, 0.0)
+                .unwrap();
+            let mut sys = MultiBody::new(asm);
+            sys.ptos.push(pto);
+            let p = sys.device().respond(wk, 1.0).unwrap().power;
+            let copt = sys.device().optimal_damping(wk, 0).unwrap();
+            sys.ptos[0].damping = copt;
+            let p2 = sys.device().respond(wk, 1.0).unwrap().power;
+            let a22 = full.added_mass[0][(1, 1)] / (RHO * PI * 0.4f64.powi(3));
+            let fe2 = full.excitation[0][0][1].norm() / full.excitation[0][0][0].norm();
+            println!(
+                "T* {t}: d/a {:.3}, P/Pmax simplified 1, full BEM {:.4} (re-optimised C: {:.4}), \
+                 A22/(pi rho b^3) {:.4}, |Fe2/Fe1| {:.4}, |A12/A11| {:.4}",
+                o.d,
+                p / o.power_max,
+                p2 / o.power_max,
+                a22,
+                fe2,
+                (full.added_mass[0][(0, 1)] / full.added_mass[0][(0, 0)]).abs()
+            );
+        }
     }
 
     #[test]
