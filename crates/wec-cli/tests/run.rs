@@ -492,3 +492,56 @@ fn one_body_time_domain_case_equals_wec_time_exactly() {
     ]);
     assert_eq!(r["ptos"]["pto"]["mean_power"], t["mean_power"]);
 }
+
+/// Moorings: a spring to the ground acts as the PTO stiffness of `wec freq` (same DOF), and
+/// a mooring damper dissipates without counting as PTO power, in both domains.
+#[test]
+fn moorings_in_both_domains() {
+    let spring = write_case(
+        "mooring-spring",
+        &format!(
+            "{HEMI}\n[[mooring]]\nbody = \"buoy\"\nstiffness = 2.0e5\n\n[waves]\nkind = \
+             \"regular\"\nperiod = 9.0\namplitude = 1.0\n"
+        ),
+    );
+    let r = json_of(&["run", spring.to_str().unwrap(), "--json"]);
+    let f = json_of(&[
+        "freq",
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--damping",
+        "40000",
+        "--stiffness",
+        "200000",
+        "--json",
+    ]);
+    assert_eq!(r["ptos"]["pto"]["mean_power"], f["power"]);
+    let damped = format!(
+        "{HEMI}\n[[mooring]]\nbody = \"buoy\"\ndamping = 3.0e4\n\n[waves]\nkind = \
+         \"regular\"\nperiod = 9.0\namplitude = 1.0\n\n[analysis]\ndomain = \"time\"\n\
+         duration = 600.0\nramp = 50.0\n"
+    );
+    let case = write_case("mooring-damper", &damped);
+    let td = json_of(&["run", case.to_str().unwrap(), "--json"]);
+    let fd = json_of(&[
+        "run",
+        case.to_str().unwrap(),
+        "--domain",
+        "frequency",
+        "--json",
+    ]);
+    let (pt, pf) = (
+        num(&td, &["ptos", "pto", "mean_power"]),
+        num(&fd, &["ptos", "pto", "mean_power"]),
+    );
+    assert!((pt / pf - 1.0).abs() < 5e-3, "TD {pt} FD {pf}");
+    // The damper takes its share: ½ω²(C + C_m)|X|² is the total, C/(C + C_m) of it the PTO's.
+    let x = num(&fd, &["bodies", "buoy", "heave_amplitude"]);
+    let w = std::f64::consts::TAU / 9.0;
+    let p_pto = 0.5 * w * w * 4.0e4 * x * x;
+    assert!((pf / p_pto - 1.0).abs() < 1e-12, "{pf} vs {p_pto}");
+}
