@@ -3,6 +3,7 @@
 pub mod common;
 pub mod figures;
 pub mod freq;
+pub mod hydraulic;
 pub mod hydro;
 pub mod run;
 pub mod time;

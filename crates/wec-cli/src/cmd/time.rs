@@ -33,6 +33,9 @@ pub enum PtoKind {
     /// Coulomb damping `−Φ sign(ξ')` of constant `--force Φ`, held while `|f_h| ≤ R Φ`
     /// (`--latching-r R`, default 1).
     Coulomb,
+    /// The hydraulic PTO of §3.7: ram, gas accumulators, q_m = G Sc Φ (`--ram-area`,
+    /// `--gas-mass-hp`, `--gas-mass-lp`, `--gas-volume`, `--control-g`); `--latching-r` applies.
+    Hydraulic,
 }
 
 /// Arguments of `wec time`.
@@ -44,6 +47,8 @@ pub struct TimeArgs {
     pub waves: WaveArgs,
     #[command(flatten)]
     pub linear: PtoArgs,
+    #[command(flatten)]
+    pub hydraulic: super::hydraulic::HydraulicArgs,
     /// PTO family.
     #[arg(long = "pto", value_enum, default_value_t = PtoKind::Linear)]
     pub pto_kind: PtoKind,
@@ -124,11 +129,15 @@ pub fn build_pto(a: &TimeArgs, body: &Body, n: usize) -> Result<Box<dyn Pto>> {
             }
             Box::new(p)
         }
+        PtoKind::Hydraulic => bail!("the hydraulic PTO is run by `wec time --pto hydraulic`"),
     })
 }
 
 /// Run `wec time`.
 pub fn run(a: &TimeArgs) -> Result<Report> {
+    if a.pto_kind == PtoKind::Hydraulic {
+        return super::hydraulic::run(a, &a.hydraulic);
+    }
     let body = a.body.build(None)?;
     let hydro = body.hydro();
     let sea = a.waves.sea()?;
