@@ -545,3 +545,36 @@ fn moorings_in_both_domains() {
     let p_pto = 0.5 * w * w * 4.0e4 * x * x;
     assert!((pf / p_pto - 1.0).abs() < 1e-12, "{pf} vs {p_pto}");
 }
+
+/// Two PTOs on one body: each PTO's time-domain power (from the recorded series) matches its
+/// frequency-domain power.
+#[test]
+fn per_pto_power_with_two_ptos() {
+    let text = format!(
+        "{HEMI}\n[[pto]]\nname = \"second\"\nbody = \"buoy\"\ndamping = 1.0e5\nstiffness = \
+         -2.0e4\n\n[waves]\nkind = \"regular\"\nperiod = 8.0\namplitude = 1.0\n\n[analysis]\n\
+         domain = \"time\"\nduration = 600.0\nramp = 50.0\n"
+    );
+    let case = write_case("two-ptos", &text);
+    let td = json_of(&["run", case.to_str().unwrap(), "--json"]);
+    let fd = json_of(&[
+        "run",
+        case.to_str().unwrap(),
+        "--domain",
+        "frequency",
+        "--json",
+    ]);
+    for p in ["pto", "second"] {
+        let (pt, pf) = (
+            num(&td, &["ptos", p, "mean_power"]),
+            num(&fd, &["ptos", p, "mean_power"]),
+        );
+        assert!((pt / pf - 1.0).abs() < 5e-3, "{p}: TD {pt} FD {pf}");
+    }
+    let ratio =
+        num(&fd, &["ptos", "second", "mean_power"]) / num(&fd, &["ptos", "pto", "mean_power"]);
+    assert!(
+        (ratio - 2.5).abs() < 1e-9,
+        "powers in the ratio of the dampings: {ratio}"
+    );
+}
