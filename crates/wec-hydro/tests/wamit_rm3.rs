@@ -1,5 +1,5 @@
 //! The WAMIT reader on the real RM3 two-body data (WEC-Sim's WAMIT v7.2 run; see
-//! `tests/data/rm3/README.md`): header facts, the undoing of the nondimensionalisation,
+//! `data/rm3/README.md` at the repository root): header facts, the undoing of the nondimensionalisation,
 //! reciprocity (3.73), Haskind per body (3.80–3.81), and clear errors on malformed files.
 
 use std::f64::consts::PI;
@@ -18,7 +18,7 @@ const F3: usize = 2;
 const S9: usize = 8;
 
 fn data_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/rm3")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/rm3")
 }
 
 fn rm3() -> HydroData {
