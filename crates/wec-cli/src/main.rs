@@ -42,6 +42,8 @@ enum Command {
     Run(cmd::run::RunArgs),
     /// Time-domain (Cummins) simulation: radiation memory, linear or Coulomb/latching PTO.
     Time(cmd::time::TimeArgs),
+    /// Boundary-element solver: added mass, damping and excitation of any floating body.
+    Bem(cmd::bem::BemArgs),
 }
 
 fn main() -> ExitCode {
@@ -60,6 +62,7 @@ fn main() -> ExitCode {
         Command::Figures(a) => cmd::figures::run(a),
         Command::Run(a) => cmd::run::run(a),
         Command::Time(a) => cmd::time::run(a),
+        Command::Bem(a) => cmd::bem::run(a),
     };
     match result {
         Ok(report) => {

@@ -1,5 +1,6 @@
 //! Subcommands: each module has its clap arguments and a `run` returning a [`crate::Report`].
 
+pub mod bem;
 pub mod common;
 pub mod figures;
 pub mod freq;
