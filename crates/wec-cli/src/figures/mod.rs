@@ -7,6 +7,7 @@ use crate::plot::FigureOutput;
 
 pub mod ex3_3;
 mod fig3_08_09;
+mod fig3_13;
 mod fig3_15_26;
 mod fig3_20_demo;
 
@@ -33,6 +34,11 @@ pub fn registry() -> Vec<FigureSpec> {
         id: "fig3_08",
         caption: "Figs 3.8–3.9: hemisphere P/Pmax and |X|/Aw versus T* for C* = 0.5, 1, 2 (K = 0)",
         build: fig3_08_09::build,
+    },
+    FigureSpec {
+        id: "fig3_13",
+        caption: "Fig. 3.13: Ex. 3.3 float — A11* = A11/(ρπa³) and B11* = B11/(ρπa³ω) versus T* (wec-bem)",
+        build: fig3_13::build,
     },
     FigureSpec {
         id: "ex3_3",
