@@ -185,3 +185,38 @@ fn runs_are_reproducible() {
     let (b, _) = run_once(&sim, &pto).unwrap();
     assert_eq!(a, b);
 }
+
+/// The pressures are integrated as states from dp/p = −γ dV/V: after a 2-hour irregular run
+/// they still lie on the isentropes p_i v_i^γ = Θ_i of the charge, to the integration error
+/// (fourth order: halving dt divides the drift by about 16).
+#[test]
+fn pressure_states_stay_on_the_isentropes() {
+    let s = PiersonMoskowitz::new(1.5, 11.0).unwrap();
+    let w = WaveInput::Components(discretise(&s, &Discretisation::chapter(), 2));
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let m = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
+    let cfg = HydraulicConfig::chapter_3_7_5();
+    let st = cfg.accumulators.state_at(110e5, 300.0, 300.0).unwrap();
+    let pto = HydraulicPto::from_state(cfg, &st).unwrap();
+    assert!(pto.isentrope_drift(&pto.initial_state()) < 1e-15);
+    let drift: Vec<f64> = [0.1, 0.05]
+        .iter()
+        .map(|&dt| {
+            let c = SimulationConfig {
+                dt,
+                duration: 7200.0,
+                averaging: Averaging::From(0.0),
+                record_every: 1_000_000,
+                ..Default::default()
+            };
+            let sim = Simulation::with_memory(&h, &m, &w, &c).unwrap();
+            pto.isentrope_drift(&sim.run(&pto).unwrap().final_pto_state)
+        })
+        .collect();
+    println!(
+        "isentrope drift after 2 h at dt = 0.1, 0.05 s: {:.2e}, {:.2e}",
+        drift[0], drift[1]
+    );
+    assert!(drift[0] < 1e-5, "{drift:?}");
+    assert!(drift[1] < drift[0] / 8.0, "{drift:?}");
+}

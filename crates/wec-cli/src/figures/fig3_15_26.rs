@@ -170,7 +170,7 @@ pub fn build_3_16(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     // mitre artefacts, so show its exact 10-s means, from the absorbed-energy state.
     let block: f64 = 10.0;
     let stride = ((block / 0.1).round() as usize / every).max(1);
-    let e = &ts.pto_states[1];
+    let e = &ts.pto_states[wec_time::hydraulic::STATE_ABSORBED_ENERGY];
     let (mut tb, mut pb) = (Vec::new(), Vec::new());
     let mut k = 0;
     while k + stride < ts.len() {

@@ -26,7 +26,10 @@ pub use gas::{
     Accumulators, GasCharge, GasProperties, GasState, DEFAULT_GAS_TEMPERATURE, GAMMA_NITROGEN,
     R_NITROGEN,
 };
-pub use pto::{HydraulicPto, MotionStats, HYDRAULIC_STATES, STATE_VOL1};
+pub use pto::{
+    HydraulicPto, MotionStats, HYDRAULIC_STATES, STATE_ABSORBED_ENERGY, STATE_MACHINE_ENERGY,
+    STATE_P1, STATE_P2, STATE_VOL1,
+};
 pub use results::{check_gas, HydraulicSample, RunRecorder, RunSummary};
 pub use run::{run_hydraulic, run_once, summarise, HydraulicRun};
 pub use study::{
