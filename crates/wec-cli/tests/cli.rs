@@ -290,3 +290,25 @@ fn negative_list_values_are_range_errors() {
         "--period",
     );
 }
+
+#[test]
+fn negative_numbers_in_exponent_form_reach_the_range_check() {
+    assert_usage_error(
+        &[
+            "freq",
+            "--radius",
+            "5",
+            "--period",
+            "9",
+            "--amplitude",
+            "1",
+            "--damping",
+            "-1e-6",
+        ],
+        "--damping",
+    );
+    assert_usage_error(
+        &["hydro", "hemisphere", "--radius", "-5e-1", "--ka", "1"],
+        "--radius",
+    );
+}

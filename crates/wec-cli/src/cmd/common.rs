@@ -16,14 +16,14 @@ use crate::util::{finite, non_negative, positive};
 #[derive(Args, Debug, Clone)]
 pub struct BodyArgs {
     /// Hemisphere radius a [m] (> 0).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub radius: Option<f64>,
     /// Hydrodynamic data file (HydroData JSON, e.g. written by `wec bem --out`) instead of the
     /// analytic hemisphere.
     #[arg(long, conflicts_with = "radius")]
     pub hydro: Option<PathBuf>,
     /// Water density ρ [kg/m³] (hemisphere only; a data file carries its own).
-    #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_hyphen_values = true)]
     pub density: f64,
 }
 
@@ -103,35 +103,35 @@ pub enum SpectrumKind {
 #[derive(Args, Debug, Clone)]
 pub struct WaveArgs {
     /// Regular-wave period T [s] (> 0).
-    #[arg(long, conflicts_with = "spectrum", allow_negative_numbers = true)]
+    #[arg(long, conflicts_with = "spectrum", allow_hyphen_values = true)]
     pub period: Option<f64>,
     /// Regular-wave amplitude A_w [m] (> 0).
-    #[arg(long, conflicts_with = "spectrum", allow_negative_numbers = true)]
+    #[arg(long, conflicts_with = "spectrum", allow_hyphen_values = true)]
     pub amplitude: Option<f64>,
     /// Irregular sea: spectrum family.
     #[arg(long, value_enum)]
     pub spectrum: Option<SpectrumKind>,
     /// Significant wave height Hs [m].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub hs: Option<f64>,
     /// Energy period Te [s] (`--spectrum pm`).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub te: Option<f64>,
     /// Peak period Tp [s] (`bretschneider`, `jonswap`).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tp: Option<f64>,
     /// JONSWAP peak enhancement γ (≥ 1).
-    #[arg(long, default_value_t = 3.3, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 3.3, allow_hyphen_values = true)]
     pub gamma: f64,
     /// Two-column CSV of ω [rad/s] and S(ω) [m²·s/rad] (`--spectrum table`).
     #[arg(long)]
     pub spectrum_file: Option<PathBuf>,
     /// Lowest component frequency [rad/s]; with `--omega-max` and `--components` replaces the
     /// chapter's discretisation (225 components, Δω = 0.01 rad/s from 0.1√6 rad/s).
-    #[arg(long, requires_all = ["omega_max", "components"], allow_negative_numbers = true)]
+    #[arg(long, requires_all = ["omega_max", "components"], allow_hyphen_values = true)]
     pub omega_min: Option<f64>,
     /// Highest component frequency [rad/s].
-    #[arg(long, requires_all = ["omega_min", "components"], allow_negative_numbers = true)]
+    #[arg(long, requires_all = ["omega_min", "components"], allow_hyphen_values = true)]
     pub omega_max: Option<f64>,
     /// Number of components.
     #[arg(long, requires_all = ["omega_min", "omega_max"])]
@@ -256,13 +256,13 @@ impl WaveArgs {
 #[derive(Args, Debug, Clone)]
 pub struct PtoArgs {
     /// PTO damping C [N·s/m] (≥ 0).
-    #[arg(long, conflicts_with = "damping_star", allow_negative_numbers = true)]
+    #[arg(long, conflicts_with = "damping_star", allow_hyphen_values = true)]
     pub damping: Option<f64>,
     /// Dimensionless PTO damping C* = C/(ρ a^{5/2} g^{1/2}) (3.67); hemisphere only.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub damping_star: Option<f64>,
     /// PTO stiffness K [N/m] (may be negative: reactive control).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub stiffness: f64,
 }
 

@@ -48,7 +48,7 @@ pub struct FreqArgs {
     #[command(flatten)]
     pub pto: PtoArgs,
     /// Extra rigid mass on the heave DOF, m1 + A1 [kg] (Exercise 3.2).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub extra_mass: f64,
     /// Optimise: `damping`, `damping,stiffness`, `radius,damping` or `extra-mass,damping`.
     #[arg(long, allow_hyphen_values = true)]

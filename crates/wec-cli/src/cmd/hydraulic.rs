@@ -32,32 +32,32 @@ pub enum OptimizeArg {
 #[derive(Args, Debug, Clone)]
 pub struct HydraulicArgs {
     /// Ram (cylinder) cross-section Sc [m²] (`--pto hydraulic`; §3.7.5: 0.01767, §3.7.6: 0.0314).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub ram_area: Option<f64>,
     /// Gas mass in the high-pressure accumulator m1 [kg].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gas_mass_hp: Option<f64>,
     /// Gas mass in the low-pressure accumulator m2 [kg].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gas_mass_lp: Option<f64>,
     /// Total gas volume V0 = m1 v1 + m2 v2 [m³].
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gas_volume: Option<f64>,
     /// Control parameter G [s/kg] of q_m = G Sc² (p1 − p2) (3.97); the starting point is not
     /// needed with `--optimize control-g`.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub control_g: Option<f64>,
     /// Target of the time-averaged gas temperatures [K] (nitrogen, R = 296.8 J/(kg K)).
-    #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
     pub gas_temperature: f64,
     /// Gas pressure limit [bar]; a run that exceeds it stops with an error.
-    #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1000.0, allow_hyphen_values = true)]
     pub max_pressure: f64,
     /// Optimise a parameter (Brent's method in ln G).
     #[arg(long, value_enum)]
     pub optimize: Option<OptimizeArg>,
     /// Bracket of `--optimize control-g` as `LO,HI` [s/kg] (default 1e-7,5e-5).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     pub control_g_range: Vec<f64>,
 }
 

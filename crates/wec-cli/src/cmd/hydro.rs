@@ -20,7 +20,7 @@ pub enum HydroCommand {
 #[derive(Args, Debug)]
 pub struct HemisphereArgs {
     /// Radius a [m] (> 0).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub radius: f64,
     /// Dimensionless frequencies ka = ω²a/g (comma-separated, > 0).
     #[arg(long, conflicts_with_all = ["omega", "period"], allow_hyphen_values = true)]
@@ -32,7 +32,7 @@ pub struct HemisphereArgs {
     #[arg(long, conflicts_with_all = ["ka", "omega"], allow_hyphen_values = true)]
     pub period: Option<String>,
     /// Water density ρ [kg/m³].
-    #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_hyphen_values = true)]
     pub density: f64,
     /// Print the memory function g_r(t) (3.51) and the reconstruction error of A and B
     /// (3.48–3.49) over ka ∈ [0.1, 5] instead of the coefficients.

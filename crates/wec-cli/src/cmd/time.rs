@@ -53,30 +53,30 @@ pub struct TimeArgs {
     #[arg(long = "pto", value_enum, default_value_t = PtoKind::Linear)]
     pub pto_kind: PtoKind,
     /// Coulomb force level Φ [N] (`--pto coulomb`, ≥ 0).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub force: Option<f64>,
     /// Latching release factor R ≥ 1 (`--pto coulomb`; 1 = plain Coulomb damping).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub latching_r: f64,
     /// Simulated duration [s].
-    #[arg(long, default_value_t = 600.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 600.0, allow_hyphen_values = true)]
     pub duration: f64,
     /// Time step [s] (the chapter's 0.1 s by default).
-    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     pub dt: f64,
     /// Radiation model.
     #[arg(long, value_enum, default_value_t = RadiationArg::Convolution)]
     pub radiation: RadiationArg,
     /// Convolution window [s]; default: the suggested window of the memory function.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub memory: Option<f64>,
     /// Ramp-in duration of the excitation [s] (half cosine); default none.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub ramp: Option<f64>,
     /// Earliest start of the averaging window [s]; the window is shortened to whole periods
     /// (regular wave) or repeat periods 2π/Δω (equally spaced components). Default: after the
     /// ramp and the longer of one memory window and a quarter of the run (≤ 300 s).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub average_from: Option<f64>,
     /// Write the time series as CSV (columns with units).
     #[arg(long)]
