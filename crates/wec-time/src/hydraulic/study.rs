@@ -52,91 +52,36 @@ where
             "a finite number > 0",
         ));
     }
-    // Minimise g = −f.
-    let golden = 0.5 * (3.0 - 5f64.sqrt());
-    let (mut a, mut b) = (lo, hi);
-    let mut x = a + golden * (b - a);
-    let (mut w, mut v) = (x, x);
-    let mut fx = -f(x)?;
-    let (mut fw, mut fv) = (fx, fx);
-    let mut evals = 1usize;
-    let mut d: f64 = 0.0;
-    let mut e: f64 = 0.0;
-    while evals < max_evaluations {
-        let xm = 0.5 * (a + b);
-        let tol1 = rel_tol * x.abs() + 1e-300;
-        let tol2 = 2.0 * tol1;
-        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
-            break;
-        }
-        let mut use_golden = true;
-        if e.abs() > tol1 {
-            // Parabola through (v, fv), (w, fw), (x, fx).
-            let r = (x - w) * (fx - fv);
-            let mut q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
+    // Brent's minimiser (shared with the frequency-domain optimisations) on g = −f; the
+    // first error of f stops the search and is returned.
+    let mut evaluations = 0usize;
+    let mut first_error = None;
+    let tol = rel_tol * lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
+    let (x, g) = wec_freq::optim::brent_min(
+        |x| {
+            if first_error.is_some() || evaluations >= max_evaluations {
+                return f64::INFINITY;
             }
-            q = q.abs();
-            let etemp = e;
-            e = d;
-            if p.abs() < (0.5 * q * etemp).abs() && p > q * (a - x) && p < q * (b - x) {
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
-                    d = if xm >= x { tol1 } else { -tol1 };
+            evaluations += 1;
+            match f(x) {
+                Ok(v) => -v,
+                Err(e) => {
+                    first_error = Some(e);
+                    f64::INFINITY
                 }
-                use_golden = false;
             }
-        }
-        if use_golden {
-            e = if x >= xm { a - x } else { b - x };
-            d = golden * e;
-        }
-        let u = if d.abs() >= tol1 {
-            x + d
-        } else if d >= 0.0 {
-            x + tol1
-        } else {
-            x - tol1
-        };
-        let fu = -f(u)?;
-        evals += 1;
-        if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
-            v = w;
-            fv = fw;
-            w = x;
-            fw = fx;
-            x = u;
-            fx = fu;
-        } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
-            if fu <= fw || w == x {
-                v = w;
-                fv = fw;
-                w = u;
-                fw = fu;
-            } else if fu <= fv || v == x || v == w {
-                v = u;
-                fv = fu;
-            }
-        }
+        },
+        lo,
+        hi,
+        tol,
+    );
+    if let Some(e) = first_error {
+        return Err(e);
     }
     Ok(Maximum {
         x,
-        value: -fx,
-        evaluations: evals,
+        value: -g,
+        evaluations,
     })
 }
 
