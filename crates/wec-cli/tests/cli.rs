@@ -1,38 +1,8 @@
 //! End-to-end tests of the `wec` binary: the JSON contracts and the bad-input behaviour.
 
-use std::process::{Command, Output};
+mod common;
 
-use serde_json::Value;
-
-fn wec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wec"))
-        .args(args)
-        .output()
-        .expect("run wec")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = wec(args);
-    assert!(
-        out.status.success(),
-        "wec {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let s = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(s.trim().lines().count(), 1, "exactly one JSON line: {s}");
-    serde_json::from_str(s.trim()).expect("valid JSON")
-}
-
-fn assert_usage_error(args: &[&str], needle: &str) {
-    let out = wec(args);
-    assert_eq!(out.status.code(), Some(2), "wec {args:?} should exit 2");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains(needle),
-        "stderr of {args:?} should mention '{needle}': {err}"
-    );
-    assert!(!err.contains("panicked"), "panic in {args:?}: {err}");
-}
+use common::{assert_error, json_of};
 
 #[test]
 fn hydro_hemisphere_contract_and_table_values() {
@@ -151,27 +121,27 @@ fn optimisations_reach_p_max() {
 
 #[test]
 fn bad_input_exits_2_with_a_message_naming_the_flag() {
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "-1", "--ka", "1"],
         "--radius",
     );
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "0", "--ka", "1"],
         "--radius",
     );
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "5", "--ka", ""],
         "--ka",
     );
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "5", "--ka", "1,x"],
         "--ka",
     );
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "NaN", "--ka", "1"],
         "--radius",
     );
-    assert_usage_error(
+    assert_error(
         &[
             "hydro",
             "hemisphere",
@@ -193,9 +163,9 @@ fn bad_input_exits_2_with_a_message_naming_the_flag() {
         "--damping",
         "1e5",
     ];
-    assert_usage_error(&[&base[..], &["--period", "0"]].concat(), "--period");
-    assert_usage_error(&[&base[..], &["--period", "-9"]].concat(), "--period");
-    assert_usage_error(
+    assert_error(&[&base[..], &["--period", "0"]].concat(), "--period");
+    assert_error(&[&base[..], &["--period", "-9"]].concat(), "--period");
+    assert_error(
         &[
             "freq",
             "--radius",
@@ -209,7 +179,7 @@ fn bad_input_exits_2_with_a_message_naming_the_flag() {
         ],
         "--amplitude",
     );
-    assert_usage_error(
+    assert_error(
         &[
             "freq",
             "--radius",
@@ -223,8 +193,8 @@ fn bad_input_exits_2_with_a_message_naming_the_flag() {
         ],
         "--optimize",
     );
-    assert_usage_error(&["freq", "--radius", "5", "--bogus-flag"], "--bogus-flag");
-    assert_usage_error(
+    assert_error(&["freq", "--radius", "5", "--bogus-flag"], "--bogus-flag");
+    assert_error(
         &[
             "freq",
             "--radius",
@@ -248,7 +218,7 @@ fn figures_are_written_all_or_nothing() {
     let _ = std::fs::remove_dir_all(&dir);
     let d = dir.to_str().unwrap();
     // An unknown figure fails before anything is written.
-    assert_usage_error(&["figures", "--out", d, "--only", "fig9_99"], "fig9_99");
+    assert_error(&["figures", "--out", d, "--only", "fig9_99"], "fig9_99");
     assert!(std::fs::read_dir(&dir).map(|r| r.count()).unwrap_or(0) == 0);
     let v = json_of(&[
         "figures", "--quick", "--out", d, "--only", "fig3_08", "--json",
@@ -281,11 +251,11 @@ fn figures_are_written_all_or_nothing() {
 
 #[test]
 fn negative_list_values_are_range_errors() {
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "5", "--ka", "-1,2"],
         "--ka",
     );
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "5", "--period", "9,-2"],
         "--period",
     );
@@ -293,7 +263,7 @@ fn negative_list_values_are_range_errors() {
 
 #[test]
 fn negative_numbers_in_exponent_form_reach_the_range_check() {
-    assert_usage_error(
+    assert_error(
         &[
             "freq",
             "--radius",
@@ -307,7 +277,7 @@ fn negative_numbers_in_exponent_form_reach_the_range_check() {
         ],
         "--damping",
     );
-    assert_usage_error(
+    assert_error(
         &["hydro", "hemisphere", "--radius", "-5e-1", "--ka", "1"],
         "--radius",
     );

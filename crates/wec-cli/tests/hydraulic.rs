@@ -1,38 +1,8 @@
 //! End-to-end tests of `wec time --pto hydraulic` and `--pto coulomb` (issue 4 CLI contract).
 
-use std::process::{Command, Output};
+mod common;
 
-use serde_json::Value;
-
-fn wec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wec"))
-        .args(args)
-        .output()
-        .expect("run wec")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = wec(args);
-    assert!(
-        out.status.success(),
-        "wec {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let s = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(s.trim().lines().count(), 1, "exactly one JSON line: {s}");
-    serde_json::from_str(s.trim()).expect("valid JSON")
-}
-
-fn assert_error(args: &[&str], needle: &str) {
-    let out = wec(args);
-    assert_eq!(out.status.code(), Some(2), "wec {args:?} should exit 2");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains(needle),
-        "stderr of {args:?} should mention '{needle}': {err}"
-    );
-    assert!(!err.contains("panicked"), "panic in {args:?}: {err}");
-}
+use common::{assert_error, json_of};
 
 const REGULAR: [&str; 6] = ["--radius", "5", "--period", "9", "--amplitude", "0.667"];
 const LATCHING: [&str; 8] = [

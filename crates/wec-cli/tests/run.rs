@@ -1,29 +1,13 @@
 //! `wec run CASE.toml`: the JSON contract, one-body cases equal to `wec freq`, the RM3
 //! examples, and bad case files (file:line in the message, exit code 2).
 
+mod common;
+
+use common::{json_of, wec};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value;
-
-fn wec(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wec"))
-        .args(args)
-        .output()
-        .expect("run wec")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = wec(args);
-    assert!(
-        out.status.success(),
-        "wec {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let s = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(s.trim().lines().count(), 1, "exactly one JSON line: {s}");
-    serde_json::from_str(s.trim()).expect("valid JSON")
-}
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
