@@ -17,7 +17,7 @@ use wec_time::{
 };
 
 use super::common::Sea;
-use super::time::{wave_input, RadiationArg, TimeArgs};
+use super::time::{wave_input, RadiationArg, RunSettings, TimeArgs};
 use crate::report::Report;
 use crate::util::{non_negative, positive};
 
@@ -133,13 +133,12 @@ pub fn run(a: &TimeArgs, h: &HydraulicArgs) -> Result<Report> {
     let hydro = body.hydro();
     let sea = a.waves.sea()?;
     let wave = wave_input(&sea);
-    let dt = positive("--dt", a.dt)?;
-    let duration = positive("--duration", a.duration)?;
-    if a.record_every == 0 {
-        bail!("--record-every = 0 is out of range: expected an integer >= 1");
-    }
-    let memory_window = a.memory.map(|m| positive("--memory", m)).transpose()?;
-    let ramp = a.ramp.map(|r| non_negative("--ramp", r)).transpose()?;
+    let RunSettings {
+        dt,
+        duration,
+        memory_window,
+        ramp,
+    } = a.settings()?;
     // The Θ iteration starts every run at its own mean gas state, so the default window is the
     // whole run; `--average-from` behaves as for the other PTOs.
     let averaging = match a.average_from {

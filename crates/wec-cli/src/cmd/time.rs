@@ -133,6 +133,33 @@ pub fn build_pto(a: &TimeArgs, body: &Body, n: usize) -> Result<Box<dyn Pto>> {
     })
 }
 
+/// Validated step, duration and radiation settings shared by every PTO kind.
+pub struct RunSettings {
+    /// Time step [s].
+    pub dt: f64,
+    /// Simulated duration [s].
+    pub duration: f64,
+    /// Convolution window [s], if given.
+    pub memory_window: Option<f64>,
+    /// Ramp-in time [s], if given.
+    pub ramp: Option<f64>,
+}
+
+impl TimeArgs {
+    /// Check `--dt`, `--duration`, `--record-every`, `--memory` and `--ramp`.
+    pub fn settings(&self) -> Result<RunSettings> {
+        if self.record_every == 0 {
+            bail!("--record-every = 0 is out of range: expected an integer >= 1");
+        }
+        Ok(RunSettings {
+            dt: positive("--dt", self.dt)?,
+            duration: positive("--duration", self.duration)?,
+            memory_window: self.memory.map(|m| positive("--memory", m)).transpose()?,
+            ramp: self.ramp.map(|r| non_negative("--ramp", r)).transpose()?,
+        })
+    }
+}
+
 /// Run `wec time`.
 pub fn run(a: &TimeArgs) -> Result<Report> {
     if a.pto_kind == PtoKind::Hydraulic {
@@ -142,13 +169,12 @@ pub fn run(a: &TimeArgs) -> Result<Report> {
     let hydro = body.hydro();
     let sea = a.waves.sea()?;
     let wave = wave_input(&sea);
-    let dt = positive("--dt", a.dt)?;
-    let duration = positive("--duration", a.duration)?;
-    if a.record_every == 0 {
-        bail!("--record-every = 0 is out of range: expected an integer >= 1");
-    }
-    let memory_window = a.memory.map(|m| positive("--memory", m)).transpose()?;
-    let ramp = a.ramp.map(|r| non_negative("--ramp", r)).transpose()?;
+    let RunSettings {
+        dt,
+        duration,
+        memory_window,
+        ramp,
+    } = a.settings()?;
     let averaging = match a.average_from {
         Some(t) => Averaging::WholePeriodsAfter(non_negative("--average-from", t)?),
         None => Averaging::Auto,
