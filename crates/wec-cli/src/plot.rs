@@ -1,9 +1,6 @@
 //! Line plots rendered to PNG and SVG with an embedded font (no system font library), and the
 //! CSV of the data behind them.
 
-// The plot API is shared by every figure module; not every style is used by every build.
-#![allow(dead_code)]
-
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -83,8 +80,6 @@ pub enum Legend {
     UpperLeft,
     /// Lower right corner.
     LowerRight,
-    /// Lower left corner.
-    LowerLeft,
     /// No legend.
     None,
 }
@@ -207,7 +202,6 @@ impl LinePlot {
             Legend::UpperRight => Some(SeriesLabelPosition::UpperRight),
             Legend::UpperLeft => Some(SeriesLabelPosition::UpperLeft),
             Legend::LowerRight => Some(SeriesLabelPosition::LowerRight),
-            Legend::LowerLeft => Some(SeriesLabelPosition::LowerLeft),
             Legend::None => None,
         };
         if let Some(pos) = pos {

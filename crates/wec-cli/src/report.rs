@@ -24,7 +24,6 @@ impl Report {
     }
 
     /// Add a warning.
-    #[allow(dead_code)] // for subcommands that warn
     pub fn warn(&mut self, w: impl Into<String>) {
         self.warnings.push(w.into());
     }

@@ -54,7 +54,6 @@ pub fn positive_list(flag: &str, s: &str) -> Result<Vec<f64>> {
 
 /// Write `bytes` to `path` atomically: a temporary file in the same directory, then a rename,
 /// so that an interrupted or failed run never leaves a half-written output.
-#[allow(dead_code)] // for subcommands with --out FILE
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path
         .parent()
