@@ -22,5 +22,5 @@ pub mod symmetry;
 
 pub use error::BemError;
 pub use mesh::{Face, Mesh, Panel, Point};
-pub use solver::{solve, BemResults, Body, Problem, SolverOptions};
-pub use symmetry::{Symmetry, SymmetricMesh};
+pub use solver::{solve, BemResults, Body, Problem, SolverOptions, Timing};
+pub use symmetry::{SymmetricMesh, Symmetry};

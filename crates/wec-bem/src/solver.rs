@@ -193,6 +193,8 @@ pub struct BemResults {
     pub block_size: usize,
     /// Wall-clock time of the frequency loop divided by the number of frequencies [s].
     pub seconds_per_frequency: f64,
+    /// Breakdown of the run time.
+    pub timing: Timing,
 }
 
 /// A Rankine image of the source: `ξ ↦ (ξ, η, ±ζ + shift)`, with a weight.
@@ -286,6 +288,12 @@ enum Kernel {
     Finite(FiniteDepthGreen),
 }
 
+/// Gauss points and weights of one panel.
+type GaussRule = Vec<(Point, f64)>;
+
+/// Wave terms `(G, ∂G/∂r, ∂G/∂ζ)` of a pair and of the exchanged pair.
+type WavePair = ([C; 3], [C; 3]);
+
 /// Panels of the whole configuration and the symmetry bookkeeping.
 struct Geometry {
     symmetry: Symmetry,
@@ -300,6 +308,12 @@ struct Geometry {
     field: Vec<Point>,
     /// Body of each stored wetted panel.
     owner: Vec<usize>,
+    /// Character table `chars[χ][g]`.
+    chars: Vec<Vec<C>>,
+    /// Gauss points `(point, weight)` of `images[k][j]` for the rules of order 1, 2, 3.
+    gauss: Vec<Vec<[GaussRule; 3]>>,
+    /// Index of the inverse of each group element.
+    inverse: Vec<usize>,
 }
 
 impl Geometry {
@@ -359,10 +373,15 @@ pub fn solve(
         ));
     }
 
+    let t_start = Instant::now();
+    // The deep-water tables of the Green function are built once per process (≈ 0.1 s).
+    crate::green::deep::init_tables();
+    let t_green = t_start.elapsed().as_secs_f64();
     let (geo, hyd) = build_geometry(problem)?;
     let dofs = dof_list(problem)?;
     let normals = generalised_normals(&geo, problem, &dofs);
     let cache = rankine_matrices(&geo, &wave_images(opts.depth), geo.nb + geo.nl);
+    let t_setup = t_start.elapsed().as_secs_f64() - t_green;
 
     let t0 = Instant::now();
     let par_inner = omega.len() < rayon::current_num_threads();
@@ -371,6 +390,7 @@ pub fn solve(
         .map(|&w| solve_frequency(&geo, &cache, &normals, &dofs, w, &opts, par_inner))
         .collect::<Result<_, _>>()?;
     let seconds_per_frequency = t0.elapsed().as_secs_f64() / omega.len() as f64;
+    let t_limits = Instant::now();
 
     let added_mass_infinite = if opts.infinite_frequency {
         let images = infinite_frequency_images(opts.depth, 24);
@@ -385,6 +405,13 @@ pub fn solve(
         None
     };
 
+    let timing = Timing {
+        green_tables: t_green,
+        setup: t_setup,
+        per_frequency: seconds_per_frequency,
+        limits: t_limits.elapsed().as_secs_f64(),
+        total: t_start.elapsed().as_secs_f64(),
+    };
     assemble_results(
         problem,
         &geo,
@@ -395,8 +422,23 @@ pub fn solve(
         added_mass_infinite,
         added_mass_zero,
         &opts,
-        seconds_per_frequency,
+        timing,
     )
+}
+
+/// Wall-clock times of a run [s].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Timing {
+    /// Building the deep-water Green-function tables (once per process; 0 when already built).
+    pub green_tables: f64,
+    /// Mesh checks, hydrostatics and the frequency-independent Rankine matrices.
+    pub setup: f64,
+    /// The frequency loop divided by the number of frequencies.
+    pub per_frequency: f64,
+    /// The A(∞) / A(0) solves.
+    pub limits: f64,
+    /// Everything.
+    pub total: f64,
 }
 
 fn validate_options(o: &SolverOptions) -> Result<SolverOptions, BemError> {
@@ -505,6 +547,14 @@ fn build_geometry(problem: &Problem) -> Result<(Geometry, Vec<Hydrostatics>), Be
             base.iter().map(|p| p.transformed(&q)).collect()
         })
         .collect();
+    let gauss = images
+        .iter()
+        .map(|v| {
+            v.iter()
+                .map(|p| [p.gauss_points(1), p.gauss_points(2), p.gauss_points(3)])
+                .collect()
+        })
+        .collect();
     let mut field: Vec<Point> = base.iter().map(|p| p.centroid).collect();
     field.extend(lid_points);
     Ok((
@@ -516,6 +566,16 @@ fn build_geometry(problem: &Problem) -> Result<(Geometry, Vec<Hydrostatics>), Be
             images,
             field,
             owner,
+            chars: (0..order)
+                .map(|chi| (0..order).map(|g| symmetry.character(chi, g)).collect())
+                .collect(),
+            gauss,
+            inverse: (0..order)
+                .map(|k| match symmetry {
+                    Symmetry::Rotation(n) => (n - k) % n,
+                    _ => k,
+                })
+                .collect(),
         },
         hyd,
     ))
@@ -614,24 +674,93 @@ fn rankine_matrices(geo: &Geometry, images: &[Image], rows: usize) -> RankineCac
     RankineCache { s, d }
 }
 
-/// Gauss order for the wave term of source panel `p` seen from `x` (wavenumber `k`).
+/// Gauss order (1, 2 or 3) for the wave term of a source panel of radius `rho` whose
+/// centroid's mirror image in z = 0 is at distance `d` from the field point; `k` the
+/// wavenumber. The wave term is singular only at the image point (logarithmically), and
+/// oscillates on the scale 1/k.
 #[inline]
-fn wave_order(p: &Panel, x: &Point, k: f64) -> usize {
-    let image = Point::new(p.centroid.x, p.centroid.y, -p.centroid.z);
-    let d = (x - image).norm();
-    let kr = k * p.radius;
-    if d < 2.5 * p.radius || kr > 1.0 {
+fn wave_order(d: f64, rho: f64, k: f64) -> usize {
+    let kr = k * rho;
+    if d < 2.5 * rho || kr > 1.0 {
         3
-    } else if d < 5.0 * p.radius || kr > 0.4 {
+    } else if d < 5.0 * rho || kr > 0.4 {
         2
     } else {
         1
     }
 }
 
+/// Distance from `x` to the mirror image in z = 0 of `c`.
+#[inline]
+fn image_distance(x: &Point, c: &Point) -> f64 {
+    let (dx, dy, dz) = (x.x - c.x, x.y - c.y, x.z + c.z);
+    (dx * dx + dy * dy + dz * dz).sqrt()
+}
+
+/// Wave term `(G, ∂G/∂r, ∂G/∂ζ)` at horizontal distance `r` for a field point at depth `z`
+/// and a source at depth `zeta`, and the same for the field and source exchanged (the
+/// wave terms are reciprocal: `G(x, ξ) = G(ξ, x)`).
+#[inline]
+fn wave_terms(kernel: &Kernel, r: f64, z: f64, zeta: f64) -> WavePair {
+    match kernel {
+        Kernel::Deep(g) => {
+            // G_w depends on z + ζ: ∂/∂ζ = ∂/∂z, and the exchange changes nothing.
+            let t = g.wave_part(r, z, zeta);
+            let v = [t.value, t.d_dr, t.d_dz];
+            (v, v)
+        }
+        Kernel::Finite(g) => {
+            // ∂G/∂ζ (r, z, ζ) = ∂G/∂z (r, ζ, z).
+            let t = g.eval(r, z, zeta);
+            let u = g.eval(r, zeta, z);
+            ([t.value, t.d_dr, u.d_dz], [u.value, u.d_dr, t.d_dz])
+        }
+        Kernel::DeepBed(g, h) => {
+            let t = g.wave_part(r, z, zeta);
+            let w = z + zeta + 2.0 * h;
+            let q2 = r * r + w * w;
+            let inv = q2.sqrt().recip();
+            let q3 = inv * inv * inv;
+            let v = [t.value - inv, t.d_dr + r * q3, t.d_dz + w * q3];
+            (v, v)
+        }
+        Kernel::Rankine => unreachable!("no wave term"),
+    }
+}
+
+/// Add the wave term of source panel `src` (Gauss points `pts`) seen from `x` to `(S, D)`.
+#[inline]
+fn add_wave(kernel: &Kernel, src: &Panel, pts: &[(Point, f64)], x: &Point, sv: &mut C, dv: &mut C) {
+    for &(q, w) in pts {
+        let (dx, dy) = (x.x - q.x, x.y - q.y);
+        let r = (dx * dx + dy * dy).sqrt();
+        let (t, _) = wave_terms(kernel, r, x.z, q.z);
+        accumulate(&t, dx, dy, r, src, w, sv, dv);
+    }
+}
+
+/// `S += w G`, `D += w ∂G/∂n_ξ` from the wave terms `t = (G, ∂G/∂r, ∂G/∂ζ)` with
+/// `(dx, dy) = (x − ξ)_h`: the horizontal source derivative is `−∂/∂r` along `(x − ξ)_h`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn accumulate(t: &[C; 3], dx: f64, dy: f64, r: f64, src: &Panel, w: f64, sv: &mut C, dv: &mut C) {
+    let n = src.normal;
+    let radial = if r > 1e-12 * src.radius {
+        (dx * n.x + dy * n.y) / r
+    } else {
+        0.0
+    };
+    *sv += t[0] * w;
+    *dv += (t[2] * n.z - t[1] * radial) * w;
+}
+
 /// The matrices `(S_k, A_k)` of every group element: `A = 2π I − D` on the wetted rows,
 /// `−D` on the lid rows (included when `with_lid`). `rankine` holds the Rankine part
 /// (for the images of the kernel), the wave part is added here.
+///
+/// Between wetted panels far enough apart for the one-point rule, the wave term at the
+/// centroids is reciprocal, `(i, j, k) ↔ (j, i, k⁻¹)`, so only half of those pairs are
+/// evaluated (when the table fits in memory).
 fn assemble(
     geo: &Geometry,
     rankine: &RankineCache,
@@ -640,54 +769,76 @@ fn assemble(
 ) -> Vec<(Mat<C>, Mat<C>)> {
     let nb = geo.nb;
     let nr = if with_lid { nb + geo.nl } else { nb };
+    let kw = match kernel {
+        Kernel::Rankine => None,
+        Kernel::Deep(g) | Kernel::DeepBed(g, _) => Some(g.k()),
+        Kernel::Finite(g) => Some(g.wavenumber()),
+    };
+    let base = &geo.images[0];
+    // One-point decision for wetted pairs, symmetric in (i, j): the larger radius.
+    let one_point = |k: usize, i: usize, j: usize, kw: f64| -> bool {
+        let src = &geo.images[k][j];
+        let rho = src.radius.max(base[i].radius);
+        wave_order(image_distance(&geo.field[i], &src.centroid), rho, kw) == 1
+    };
+    let canonical = |k: usize, i: usize, j: usize| i < j || (i == j && k <= geo.inverse[k]);
+    // Reciprocal table of one-point wave terms: forward and exchanged triples.
+    let use_table = kw.is_some() && geo.order * nb * nb <= 1 << 20;
+    let table: Vec<Vec<Option<WavePair>>> = match kw {
+        Some(kw) if use_table => (0..geo.order)
+            .into_par_iter()
+            .map(|k| {
+                let mut t = vec![None; nb * nb];
+                for i in 0..nb {
+                    let x = &geo.field[i];
+                    for j in 0..nb {
+                        if canonical(k, i, j) && one_point(k, i, j, kw) {
+                            let c = &geo.images[k][j].centroid;
+                            let (dx, dy) = (x.x - c.x, x.y - c.y);
+                            let r = (dx * dx + dy * dy).sqrt();
+                            t[i * nb + j] = Some(wave_terms(kernel, r, x.z, c.z));
+                        }
+                    }
+                }
+                t
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
     let one = |k: usize| {
         let mut s = Mat::<C>::zeros(nr, nb);
         let mut a = Mat::<C>::zeros(nr, nb);
         for j in 0..nb {
             let src = &geo.images[k][j];
-            let n = src.normal;
             for (i, x) in geo.field[..nr].iter().enumerate() {
                 let mut sv = C::new(rankine.s[k][(i, j)], 0.0);
                 let mut dv = C::new(rankine.d[k][(i, j)], 0.0);
-                let kw = match kernel {
-                    Kernel::Rankine => None,
-                    Kernel::Deep(g) | Kernel::DeepBed(g, _) => Some(g.k()),
-                    Kernel::Finite(g) => Some(g.wavenumber()),
-                };
                 if let Some(kw) = kw {
-                    for (q, w) in src.gauss_points(wave_order(src, x, kw)) {
-                        let (dx, dy) = (x.x - q.x, x.y - q.y);
-                        let r = dx.hypot(dy);
-                        // ∂/∂n_ξ: the horizontal source derivative is −∂/∂r along
-                        // (x − ξ)_h; the vertical one is ∂/∂ζ.
-                        let radial = if r > 1e-12 * src.radius {
-                            (dx * n.x + dy * n.y) / r
+                    let c = &src.centroid;
+                    if i < nb && use_table && one_point(k, i, j, kw) {
+                        let t = if canonical(k, i, j) {
+                            table[k][i * nb + j].expect("computed").0
                         } else {
-                            0.0
+                            table[geo.inverse[k]][j * nb + i].expect("computed").1
                         };
-                        let (value, d_dr, d_dzeta) = match kernel {
-                            Kernel::Deep(g) => {
-                                // G_w depends on z + ζ: ∂/∂ζ = ∂/∂z.
-                                let t = g.wave_part(r, x.z, q.z);
-                                (t.value, t.d_dr, t.d_dz)
-                            }
-                            Kernel::Finite(g) => {
-                                // Reciprocity: ∂G/∂ζ (r, z, ζ) = ∂G/∂z (r, ζ, z).
-                                let t = g.eval(r, x.z, q.z);
-                                let u = g.eval(r, q.z, x.z);
-                                (t.value, t.d_dr, u.d_dz)
-                            }
-                            Kernel::DeepBed(g, h) => {
-                                let t = g.wave_part(r, x.z, q.z);
-                                let w = x.z + q.z + 2.0 * h;
-                                let q3 = (r * r + w * w).powf(-1.5);
-                                let inv = (r * r + w * w).sqrt().recip();
-                                (t.value - inv, t.d_dr + r * q3, t.d_dz + w * q3)
-                            }
-                            Kernel::Rankine => unreachable!("no wave term"),
+                        let (dx, dy) = (x.x - c.x, x.y - c.y);
+                        let r = (dx * dx + dy * dy).sqrt();
+                        accumulate(&t, dx, dy, r, src, src.area, &mut sv, &mut dv);
+                    } else {
+                        let rho = if i < nb {
+                            src.radius.max(base[i].radius)
+                        } else {
+                            src.radius
                         };
-                        sv += value * w;
-                        dv += (d_dzeta * n.z - d_dr * radial) * w;
+                        let order = wave_order(image_distance(x, c), rho, kw);
+                        add_wave(
+                            kernel,
+                            src,
+                            &geo.gauss[k][j][order - 1],
+                            x,
+                            &mut sv,
+                            &mut dv,
+                        );
                     }
                 }
                 s[(i, j)] = sv;
@@ -795,7 +946,7 @@ fn character_blocks(
                 continue;
             }
             for (k, (sk, ak)) in mats.iter().enumerate() {
-                let c = geo.symmetry.character(chi, k);
+                let c = geo.chars[chi][k];
                 for j in 0..nb {
                     for i in 0..nr {
                         s_hat[chi][(i, j)] += c * sk[(i, j)];
@@ -854,27 +1005,20 @@ fn lu_in_place(mut a: MatMut<'_, C>, par: Par) -> Result<(Vec<usize>, Vec<usize>
 }
 
 impl Factored {
-    /// Potentials on every full wetted panel for the normal velocities `rhs` (full vectors).
-    fn solve(&self, geo: &Geometry, rhs: &[Vec<C>]) -> Vec<Vec<C>> {
+    /// Potentials on every full wetted panel for the projected normal velocities `proj`
+    /// (from [`project`]): `φ_g = Σ_χ χ(g) φ̂_χ` (an inverse DFT for rotations).
+    fn solve(&self, geo: &Geometry, proj: &[Mat<C>]) -> Vec<Vec<C>> {
         let nb = geo.nb;
         let order = geo.order;
-        let nr = rhs.len();
-        let mut phi = vec![vec![C::new(0.0, 0.0); geo.n_full()]; nr];
+        let nr = proj[0].ncols();
+        let mut hats: Vec<Option<Mat<C>>> = Vec::with_capacity(order);
         for (chi, block) in self.blocks.iter().enumerate() {
-            let Some((solver, s)) = block else { continue };
-            // Project the normal velocities on character χ: v̂ = (1/|𝒢|) Σ_g χ(g)* v_g.
-            let mut v = Mat::<C>::zeros(nb, nr);
-            let inv = 1.0 / order as f64;
-            for (r, vr) in rhs.iter().enumerate() {
-                for g in 0..order {
-                    let c = geo.symmetry.character(chi, g).conj() * inv;
-                    for i in 0..nb {
-                        v[(i, r)] += c * vr[g * nb + i];
-                    }
-                }
-            }
+            let Some((solver, s)) = block else {
+                hats.push(None);
+                continue;
+            };
             // Right-hand side −Ŝ v̂.
-            let mut b = s * &v;
+            let mut b = s * &proj[chi];
             for j in 0..b.ncols() {
                 for i in 0..b.nrows() {
                     b[(i, j)] = -b[(i, j)];
@@ -902,11 +1046,33 @@ impl Factored {
                     qr.solve_lstsq(&b)
                 }
             };
+            hats.push(Some(x));
+        }
+        let mut phi = vec![vec![C::new(0.0, 0.0); geo.n_full()]; nr];
+        if let Symmetry::Rotation(n) = geo.symmetry {
+            let fft = rustfft::FftPlanner::<f64>::new().plan_fft_inverse(n);
+            let mut buf = vec![C::new(0.0, 0.0); n];
+            let mut scratch = vec![C::new(0.0, 0.0); fft.get_inplace_scratch_len()];
             for (r, out) in phi.iter_mut().enumerate() {
-                for g in 0..order {
-                    let c = geo.symmetry.character(chi, g);
-                    for i in 0..nb {
-                        out[g * nb + i] += c * x[(i, r)];
+                for i in 0..nb {
+                    for (l, b) in buf.iter_mut().enumerate() {
+                        *b = hats[l].as_ref().map_or(C::new(0.0, 0.0), |x| x[(i, r)]);
+                    }
+                    fft.process_with_scratch(&mut buf, &mut scratch);
+                    for (g, b) in buf.iter().enumerate() {
+                        out[g * nb + i] = *b;
+                    }
+                }
+            }
+        } else {
+            for (chi, x) in hats.iter().enumerate() {
+                let Some(x) = x else { continue };
+                for (r, out) in phi.iter_mut().enumerate() {
+                    for g in 0..order {
+                        let c = geo.chars[chi][g];
+                        for i in 0..nb {
+                            out[g * nb + i] += c * x[(i, r)];
+                        }
                     }
                 }
             }
@@ -915,27 +1081,55 @@ impl Factored {
     }
 }
 
-/// Which characters a set of right-hand sides excites.
-fn characters_needed(geo: &Geometry, rhs: &[Vec<C>]) -> Vec<bool> {
+/// The right-hand sides projected on every character, `v̂_χ = (1/|𝒢|) Σ_g χ(g)* v_g`
+/// (an `nb × R` matrix per χ), and which characters they excite.
+fn project(geo: &Geometry, rhs: &[Vec<C>]) -> (Vec<Mat<C>>, Vec<bool>) {
     let nb = geo.nb;
     let order = geo.order;
+    let inv = 1.0 / order as f64;
     let scale = rhs
         .iter()
         .flat_map(|v| v.iter().map(|x| x.norm()))
         .fold(0.0, f64::max)
         .max(1e-300);
-    (0..order)
-        .map(|chi| {
-            rhs.iter().any(|v| {
-                (0..nb).any(|i| {
-                    let s: C = (0..order)
-                        .map(|g| geo.symmetry.character(chi, g).conj() * v[g * nb + i])
-                        .sum();
-                    s.norm() > 1e-12 * scale * order as f64
-                })
-            })
+    let mut out: Vec<Mat<C>> = (0..order).map(|_| Mat::<C>::zeros(nb, rhs.len())).collect();
+    if let Symmetry::Rotation(n) = geo.symmetry {
+        // v̂_l = (1/n) Σ_g e^{−2πi l g/n} v_g: a forward DFT over the sectors.
+        let fft = rustfft::FftPlanner::<f64>::new().plan_fft_forward(n);
+        let mut buf = vec![C::new(0.0, 0.0); n];
+        let mut scratch = vec![C::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+        for (r, vr) in rhs.iter().enumerate() {
+            for i in 0..nb {
+                for (g, b) in buf.iter_mut().enumerate() {
+                    *b = vr[g * nb + i];
+                }
+                fft.process_with_scratch(&mut buf, &mut scratch);
+                for (l, o) in out.iter_mut().enumerate() {
+                    o[(i, r)] = buf[l] * inv;
+                }
+            }
+        }
+    } else {
+        for (chi, v) in out.iter_mut().enumerate() {
+            for (r, vr) in rhs.iter().enumerate() {
+                for g in 0..order {
+                    let c = geo.chars[chi][g].conj() * inv;
+                    for i in 0..nb {
+                        v[(i, r)] += c * vr[g * nb + i];
+                    }
+                }
+            }
+        }
+    }
+    let needed = out
+        .iter()
+        .map(|v| {
+            (0..v.ncols())
+                .flat_map(|j| (0..nb).map(move |i| (i, j)))
+                .any(|(i, j)| v[(i, j)].norm() > 1e-12 * scale)
         })
-        .collect()
+        .collect();
+    (out, needed)
 }
 
 struct FreqResult {
@@ -1033,10 +1227,9 @@ fn solve_frequency(
         for f in 0..nf {
             let p = geo.full(f).0;
             let mut mean = C::new(0.0, 0.0);
-            let gp: Vec<(Point, f64, C)> = p
-                .gauss_points(2)
-                .into_iter()
-                .map(|(q, w)| {
+            let gp: Vec<(Point, f64, C)> = geo.gauss[f / geo.nb][f % geo.nb][1]
+                .iter()
+                .map(|&(q, w)| {
                     let (phi, grad) = wave.incident(&q, beta);
                     mean +=
                         (grad[0] * p.normal.x + grad[1] * p.normal.y + grad[2] * p.normal.z) * w;
@@ -1050,14 +1243,14 @@ fn solve_frequency(
         dphi_dn.push(dn);
         phi_pts.push(pts);
     }
-    let needed = characters_needed(geo, &rhs);
+    let (proj, needed) = project(geo, &rhs);
     let t0 = Instant::now();
     let mats = assemble(geo, cache, &kernel, geo.nl > 0);
     let t1 = Instant::now();
     let par = if par_inner { Par::rayon(0) } else { Par::Seq };
     let fac = factor_blocks(geo, mats, &needed, par)?;
     let t2 = Instant::now();
-    let phi = fac.solve(geo, &rhs);
+    let phi = fac.solve(geo, &proj);
     let t3 = Instant::now();
     if std::env::var_os("WEC_BEM_PROFILE").is_some() {
         eprintln!(
@@ -1140,11 +1333,11 @@ fn limit_added_mass(
         .iter()
         .map(|n| n.iter().map(|&x| C::new(x, 0.0)).collect())
         .collect();
-    let needed = characters_needed(geo, &rhs);
+    let (proj, needed) = project(geo, &rhs);
     let rankine = rankine_matrices(geo, images, geo.nb);
     let mats = assemble(geo, &rankine, &Kernel::Rankine, false);
     let fac = factor_blocks(geo, mats, &needed, Par::rayon(0))?;
-    let phi = fac.solve(geo, &rhs);
+    let phi = fac.solve(geo, &proj);
     let nd = normals.len();
     let nf = geo.n_full();
     let mut a = DMatrix::zeros(nd, nd);
@@ -1170,7 +1363,7 @@ fn assemble_results(
     added_mass_infinite: Option<DMatrix<f64>>,
     added_mass_zero: Option<DMatrix<f64>>,
     opts: &SolverOptions,
-    seconds_per_frequency: f64,
+    timing: Timing,
 ) -> Result<BemResults, BemError> {
     let nd = dofs.len();
     let (rho, g) = (opts.density, opts.gravity);
@@ -1270,7 +1463,8 @@ fn assemble_results(
         n_panels,
         n_lid_panels: n_lid,
         block_size: geo.nb,
-        seconds_per_frequency,
+        seconds_per_frequency: timing.per_frequency,
+        timing,
     })
 }
 

@@ -13,7 +13,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
 use wec_bem::mesh::generate::{
-    annulus, hemisphere, lid_from_waterline, rectangular_box, thin_plate, vertical_cylinder,
+    annulus, hemisphere_graded, lid_from_waterline, rectangular_box, thin_plate, vertical_cylinder,
     Axisymmetric, ConicalFloat,
 };
 use wec_bem::mesh::io::{read_mesh, write_gdf, write_stl_ascii};
@@ -249,6 +249,13 @@ pub fn run(a: &BemArgs) -> Result<Report> {
         "gravity": g,
         "depth": match depth { Depth::Infinite => Value::Null, Depth::Finite(x) => Value::from(x) },
         "seconds_per_frequency": r.seconds_per_frequency,
+        "timing": {
+            "green_tables_s": r.timing.green_tables,
+            "setup_s": r.timing.setup,
+            "per_frequency_s": r.timing.per_frequency,
+            "limits_s": r.timing.limits,
+            "total_s": r.timing.total,
+        },
         "body": description,
     });
     let mut text = format!(
@@ -400,10 +407,10 @@ fn build_mesh(a: &BemArgs) -> Result<(SymmetricMesh, Option<Mesh>, String)> {
             let lid = if a.no_lid {
                 None
             } else {
-                let r0 = ax.profile[0][0];
-                // Lid points at about twice the panel spacing: enough equations to remove the
-                // interior eigen-solutions, few enough to keep the least-squares blocks small.
-                let n_r = count(r0, 2.0 * std::f64::consts::TAU * r0 / n as f64).max(2);
+                // A few rings of lid points remove the interior eigen-solutions (the results
+                // through the first irregular frequency of the hemisphere are smooth with even
+                // one ring); more rows only enlarge the least-squares blocks.
+                let n_r = n.div_ceil(24).max(2);
                 Some(ax.lid(0.0, n_r, sym)?.part)
             };
             Ok((mesh, lid, desc))
@@ -411,8 +418,12 @@ fn build_mesh(a: &BemArgs) -> Result<(SymmetricMesh, Option<Mesh>, String)> {
     match kind {
         BodyKind::Hemisphere => {
             let r = need(a.radius, "--radius", "hemisphere")?;
-            let ax = hemisphere(r, n, (n / 4).max(2))?;
-            revolution(ax, format!("hemisphere a = {r} m, {n} panels around"))
+            // Meridian graded towards the waterline (γ = 0.6), n/4 panels down.
+            let ax = hemisphere_graded(r, n, (n / 4).max(2), 0.6)?;
+            revolution(
+                ax,
+                format!("hemisphere a = {r} m, {n} × {} panels (graded)", n / 4),
+            )
         }
         BodyKind::Cylinder => {
             let r = need(a.radius, "--radius", "cylinder")?;
