@@ -766,6 +766,7 @@ fn assemble(
     rankine: &RankineCache,
     kernel: &Kernel,
     with_lid: bool,
+    parallel: bool,
 ) -> Vec<(Mat<C>, Mat<C>)> {
     let nb = geo.nb;
     let nr = if with_lid { nb + geo.nl } else { nb };
@@ -782,8 +783,12 @@ fn assemble(
         wave_order(image_distance(&geo.field[i], &src.centroid), rho, kw) == 1
     };
     let canonical = |k: usize, i: usize, j: usize| i < j || (i == j && k <= geo.inverse[k]);
-    // Reciprocal table of one-point wave terms: forward and exchanged triples.
-    let use_table = kw.is_some() && geo.order * nb * nb <= 1 << 20;
+    if let (Some(kw), 1, false) = (kw, geo.order, parallel) {
+        return vec![assemble_plain_reciprocal(geo, rankine, kernel, nr, kw)];
+    }
+    // Reciprocal table of one-point wave terms: forward and exchanged triples (kept small;
+    // without symmetry and with few frequencies the plain path is used).
+    let use_table = kw.is_some() && geo.order > 1 && geo.order * nb * nb <= 1 << 18;
     let table: Vec<Vec<Option<WavePair>>> = match kw {
         Some(kw) if use_table => (0..geo.order)
             .into_par_iter()
@@ -850,10 +855,163 @@ fn assemble(
     (0..geo.order).into_par_iter().map(one).collect()
 }
 
+/// [`assemble`] without symmetry, sequentially: each one-point pair of wetted panels is
+/// evaluated once and fills both `(i, j)` and `(j, i)` (reciprocity of the wave term).
+fn assemble_plain_reciprocal(
+    geo: &Geometry,
+    rankine: &RankineCache,
+    kernel: &Kernel,
+    nr: usize,
+    kw: f64,
+) -> (Mat<C>, Mat<C>) {
+    let nb = geo.nb;
+    let p = &geo.images[0];
+    let mut s = Mat::<C>::zeros(nr, nb);
+    let mut d = Mat::<C>::zeros(nr, nb);
+    for j in 0..nb {
+        for i in 0..nr {
+            s[(i, j)] = C::new(rankine.s[0][(i, j)], 0.0);
+            d[(i, j)] = C::new(rankine.d[0][(i, j)], 0.0);
+        }
+    }
+    for j in 0..nb {
+        let src = &p[j];
+        for i in 0..nr {
+            let x = &geo.field[i];
+            let (mut sv, mut dv) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+            let rho = if i < nb {
+                src.radius.max(p[i].radius)
+            } else {
+                src.radius
+            };
+            let order = wave_order(image_distance(x, &src.centroid), rho, kw);
+            if i < nb && i != j && order == 1 {
+                if i > j {
+                    continue; // filled from (j, i)
+                }
+                let c = &src.centroid;
+                let (dx, dy) = (x.x - c.x, x.y - c.y);
+                let r = (dx * dx + dy * dy).sqrt();
+                let (fwd, exch) = wave_terms(kernel, r, x.z, c.z);
+                accumulate(&fwd, dx, dy, r, src, src.area, &mut sv, &mut dv);
+                let (mut sv2, mut dv2) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+                accumulate(&exch, -dx, -dy, r, &p[i], p[i].area, &mut sv2, &mut dv2);
+                s[(j, i)] += sv2;
+                d[(j, i)] += dv2;
+            } else {
+                add_wave(
+                    kernel,
+                    src,
+                    &geo.gauss[0][j][order - 1],
+                    x,
+                    &mut sv,
+                    &mut dv,
+                );
+            }
+            s[(i, j)] += sv;
+            d[(i, j)] += dv;
+        }
+    }
+    // A = 2π I − D on the wetted rows, −D on the lid rows.
+    for j in 0..nb {
+        for i in 0..nr {
+            let v = d[(i, j)];
+            d[(i, j)] = if i == j { 2.0 * PI - v } else { -v };
+        }
+    }
+    (s, d)
+}
+
 /// One factored block: LU (square) or QR (with lid rows), and `Ŝ_χ`.
 enum BlockSolver {
     Lu(Mat<C>, Vec<usize>, Vec<usize>),
     Qr(faer::linalg::solvers::Qr<C>),
+    /// Least squares through the LU of the square part, see [`LuLeastSquares`].
+    LuLs(Box<LuLeastSquares>),
+}
+
+/// Least-squares solution of `[A_B; A_L] x ≈ [b_B; b_L]` (`A_B` square, `n × n`; `A_L`
+/// the `m` lid rows) from the LU of `A_B`: with `y = A_B x` and `Z = A_B^{−H} A_Lᴴ`
+/// (`n × m`), the normal equations become `(I + Z Zᴴ) y = b_B + Z b_L`, solved with the
+/// Woodbury identity `y = u − Z (I + Zᴴ Z)⁻¹ Zᴴ u`, `u = b_B + Z b_L`. Cost: one LU of size
+/// `n` and `m` extra triangular solves instead of a QR of the `(n + m) × n` matrix, about a
+/// third of the time for `m ≈ n/8`. Used when `A_B` is well enough conditioned (pivot ratio
+/// > 1e-9; the exact irregular frequency of a fine mesh falls back to QR).
+struct LuLeastSquares {
+    lu: Mat<C>,
+    p: Vec<usize>,
+    pi: Vec<usize>,
+    z: Mat<C>,
+    m_lu: Mat<C>,
+    mp: Vec<usize>,
+    mpi: Vec<usize>,
+}
+
+impl LuLeastSquares {
+    fn new(a: &Mat<C>, par: Par) -> Option<LuLeastSquares> {
+        let n = a.ncols();
+        let m = a.nrows() - n;
+        let mut lu = a.subrows(0, n).to_owned();
+        let (p, pi) = lu_in_place_ratio(lu.as_mut(), par, 1e-9)?;
+        // Z = A_B^{-H} A_L^H.
+        let mut z = a.subrows(n, m).adjoint().to_owned();
+        {
+            let perm = unsafe { faer::perm::PermRef::new_unchecked(&p, &pi, n) };
+            let mut mem =
+                faer::dyn_stack::MemBuffer::new(lusolve::solve_transpose_in_place_scratch::<
+                    usize,
+                    C,
+                >(n, m, par));
+            let stack = faer::dyn_stack::MemStack::new(&mut mem);
+            lusolve::solve_transpose_in_place_with_conj(
+                lu.as_ref(),
+                lu.as_ref(),
+                perm,
+                faer::Conj::Yes,
+                z.as_mut(),
+                par,
+                stack,
+            );
+        }
+        let mut m_lu = z.adjoint() * &z;
+        for i in 0..m {
+            m_lu[(i, i)] += C::new(1.0, 0.0);
+        }
+        let (mp, mpi) = lu_in_place_ratio(m_lu.as_mut(), Par::Seq, 1e-14)?;
+        Some(LuLeastSquares {
+            lu,
+            p,
+            pi,
+            z,
+            m_lu,
+            mp,
+            mpi,
+        })
+    }
+
+    fn solve(&self, b: &Mat<C>) -> Mat<C> {
+        let n = self.lu.nrows();
+        let m = self.z.ncols();
+        let mut u = b.subrows(0, n).to_owned() + &self.z * b.subrows(n, m);
+        let mut w = self.z.adjoint() * &u;
+        lu_solve(&self.m_lu, &self.mp, &self.mpi, &mut w);
+        u -= &self.z * &w;
+        lu_solve(&self.lu, &self.p, &self.pi, &mut u);
+        u
+    }
+}
+
+/// Solve in place with an LU from [`lu_in_place`].
+fn lu_solve(lu: &Mat<C>, p: &[usize], pi: &[usize], b: &mut Mat<C>) {
+    let n = lu.nrows();
+    let perm = unsafe { faer::perm::PermRef::new_unchecked(p, pi, n) };
+    let mut mem = faer::dyn_stack::MemBuffer::new(lusolve::solve_in_place_scratch::<usize, C>(
+        n,
+        b.ncols(),
+        Par::Seq,
+    ));
+    let stack = faer::dyn_stack::MemStack::new(&mut mem);
+    lusolve::solve_in_place(lu.as_ref(), lu.as_ref(), perm, b.as_mut(), Par::Seq, stack);
 }
 
 /// A factored block system: per character, the factored `Â_χ` and `Ŝ_χ`.
@@ -875,6 +1033,11 @@ fn factor_blocks(
             let (p, pi) = lu_in_place(a.as_mut(), par)?;
             Ok((BlockSolver::Lu(a, p, pi), s))
         } else {
+            if a.ncols() >= 48 {
+                if let Some(ls) = LuLeastSquares::new(&a, par) {
+                    return Ok((BlockSolver::LuLs(Box::new(ls)), s));
+                }
+            }
             let qr = a.qr();
             let r = qr.R();
             let n = r.ncols();
@@ -977,6 +1140,22 @@ fn check_finite(a: &Mat<C>) -> Result<(), BemError> {
     }
 }
 
+/// [`lu_in_place`] returning `None` when a pivot is below `ratio` times the largest.
+fn lu_in_place_ratio(
+    mut a: MatMut<'_, C>,
+    par: Par,
+    ratio: f64,
+) -> Option<(Vec<usize>, Vec<usize>)> {
+    let (p, pi) = lu_in_place(a.rb_mut(), par).ok()?;
+    let n = a.nrows();
+    let big = (0..n).map(|i| a[(i, i)].norm()).fold(0.0, f64::max);
+    if (0..n).all(|i| a[(i, i)].norm() > ratio * big) {
+        Some((p, pi))
+    } else {
+        None
+    }
+}
+
 /// Dense LU with partial pivoting, in place (faer); returns the row permutation.
 fn lu_in_place(mut a: MatMut<'_, C>, par: Par) -> Result<(Vec<usize>, Vec<usize>), BemError> {
     let n = a.nrows();
@@ -1045,6 +1224,7 @@ impl Factored {
                     use faer::linalg::solvers::SolveLstsq;
                     qr.solve_lstsq(&b)
                 }
+                BlockSolver::LuLs(ls) => ls.solve(&b),
             };
             hats.push(Some(x));
         }
@@ -1245,7 +1425,7 @@ fn solve_frequency(
     }
     let (proj, needed) = project(geo, &rhs);
     let t0 = Instant::now();
-    let mats = assemble(geo, cache, &kernel, geo.nl > 0);
+    let mats = assemble(geo, cache, &kernel, geo.nl > 0, par_inner);
     let t1 = Instant::now();
     let par = if par_inner { Par::rayon(0) } else { Par::Seq };
     let fac = factor_blocks(geo, mats, &needed, par)?;
@@ -1335,7 +1515,7 @@ fn limit_added_mass(
         .collect();
     let (proj, needed) = project(geo, &rhs);
     let rankine = rankine_matrices(geo, images, geo.nb);
-    let mats = assemble(geo, &rankine, &Kernel::Rankine, false);
+    let mats = assemble(geo, &rankine, &Kernel::Rankine, false, true);
     let fac = factor_blocks(geo, mats, &needed, Par::rayon(0))?;
     let phi = fac.solve(geo, &proj);
     let nd = normals.len();

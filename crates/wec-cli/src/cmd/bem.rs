@@ -381,7 +381,7 @@ fn build_mesh(a: &BemArgs) -> Result<(SymmetricMesh, Option<Mesh>, String)> {
         let lid = if a.no_lid {
             None
         } else {
-            let l = lid_from_waterline(&full, 4)
+            let l = lid_from_waterline(&full, 2)
                 .with_context(|| format!("lid of --mesh {} (use --no-lid)", path.display()))?;
             Some(lid_part(&l, part.symmetry))
         };
@@ -485,7 +485,7 @@ fn build_mesh(a: &BemArgs) -> Result<(SymmetricMesh, Option<Mesh>, String)> {
             let lid = if a.no_lid {
                 None
             } else {
-                Some(lid_part(&lid_from_waterline(&mesh, 4)?, sym))
+                Some(lid_part(&lid_from_waterline(&mesh, 2)?, sym))
             };
             Ok((part, lid, desc))
         }
