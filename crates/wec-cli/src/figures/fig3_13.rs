@@ -105,6 +105,8 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
         "A11* = A11/(ρπa³),  B11* = B11/(ρπa³ω)",
     );
     p.x_range = Some((2.0, 16.0));
+    // Room above the A22 points for the legend.
+    p.y_range = Some((-0.02, 0.85));
     p.legend = Legend::UpperRight;
     p.series.push(Series::line(
         "A11*",
