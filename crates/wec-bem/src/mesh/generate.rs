@@ -232,19 +232,7 @@ impl Axisymmetric {
 /// Hemisphere of radius `a` [m] centred at the origin on the free surface (Exercise 3.1):
 /// `n_phi` equal-angle panels from the waterline to the bottom, `n_theta` around.
 pub fn hemisphere(a: f64, n_theta: usize, n_phi: usize) -> Result<Axisymmetric, BemError> {
-    require_positive("radius", a)?;
-    require_count("n_phi (panels from waterline to bottom)", n_phi, 1)?;
-    let profile = (0..=n_phi)
-        .map(|k| {
-            let phi = 0.5 * PI * k as f64 / n_phi as f64;
-            if k == n_phi {
-                [0.0, -a]
-            } else {
-                [a * phi.cos(), -a * phi.sin()]
-            }
-        })
-        .collect();
-    Axisymmetric::new(profile, n_theta)
+    hemisphere_graded(a, n_theta, n_phi, 0.0)
 }
 
 /// Hemisphere like [`hemisphere`] with the meridian nodes graded towards the waterline:
