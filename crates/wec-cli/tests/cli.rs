@@ -282,3 +282,56 @@ fn negative_numbers_in_exponent_form_reach_the_range_check() {
         "--radius",
     );
 }
+
+/// A six-DOF `wec bem --out` file drives the heave DOF in `wec freq --hydro` (`--mode`
+/// defaults to heave) and gives the analytic hemisphere's optimum to the BEM's accuracy.
+#[test]
+fn six_dof_bem_data_drive_the_heave_mode() {
+    let dir = std::env::temp_dir().join(format!("wec-cli-mode-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("hemi.json");
+    let f = file.to_str().unwrap();
+    let omega = "0.6,0.65,0.7,0.75,0.8";
+    json_of(&[
+        "bem",
+        "--body",
+        "hemisphere",
+        "--radius",
+        "5",
+        "--omega",
+        omega,
+        "--out",
+        f,
+        "--json",
+    ]);
+    let opt = [
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--optimize",
+        "damping",
+        "--json",
+    ];
+    let bem = json_of(&[&["freq", "--hydro", f][..], &opt[..]].concat());
+    let exact = json_of(&[&["freq", "--radius", "5"][..], &opt[..]].concat());
+    let (pb, pe) = (
+        bem["power"].as_f64().unwrap(),
+        exact["power"].as_f64().unwrap(),
+    );
+    assert!(
+        (pb / pe - 1.0).abs() < 0.02,
+        "BEM {pb} W vs analytic {pe} W"
+    );
+    let pmax = bem["power_max"].as_f64().unwrap();
+    let pmax_exact = exact["power_max"].as_f64().unwrap();
+    assert!(
+        (pmax / pmax_exact - 1.0).abs() < 0.02,
+        "P_max {pmax} vs {pmax_exact}"
+    );
+    assert_error(
+        &[&["freq", "--hydro", f, "--mode", "twist"][..], &opt[..]].concat(),
+        "--mode",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -6,7 +6,7 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
 use wec_hydro::hemisphere::Hemisphere;
-use wec_hydro::{HydroData, Hydrodynamics};
+use wec_hydro::{HydroData, Hydrodynamics, Mode};
 use wec_waves::components::{discretise, Discretisation, WaveComponents};
 use wec_waves::spectrum::{Bretschneider, Jonswap, PiersonMoskowitz, Spectrum, Tabulated};
 
@@ -22,6 +22,10 @@ pub struct BodyArgs {
     /// analytic hemisphere.
     #[arg(long, conflicts_with = "radius")]
     pub hydro: Option<PathBuf>,
+    /// The mode of body 1 that the PTO drives when `--hydro` holds several DOFs (surge, sway,
+    /// heave, roll, pitch or yaw); the model keeps that one DOF, as the chapter's heaving body.
+    #[arg(long, default_value = "heave", requires = "hydro")]
+    pub mode: String,
     /// Water density ρ [kg/m³] (hemisphere only; a data file carries its own).
     #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_hyphen_values = true)]
     pub density: f64,
@@ -71,7 +75,21 @@ impl BodyArgs {
         if let Some(path) = &self.hydro {
             let d = wec_hydro::io::read_hydro_json(path)
                 .with_context(|| format!("--hydro {}", path.display()))?;
-            return Ok(Body::Data(Box::new(d)));
+            let Some(mode) = Mode::parse(&self.mode) else {
+                bail!(
+                    "--mode = '{}' is not allowed: expected surge, sway, heave, roll, pitch or yaw",
+                    self.mode
+                );
+            };
+            let one = d.select_dofs(|dof| dof.body == 0 && dof.mode == mode);
+            if one.n() != 1 {
+                bail!(
+                    "--hydro {}: the data have no {} DOF of the first body",
+                    path.display(),
+                    mode
+                );
+            }
+            return Ok(Body::Data(Box::new(one)));
         }
         let density = positive("--density", self.density)?;
         let radius = match radius_override.or(self.radius) {
