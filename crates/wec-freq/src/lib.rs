@@ -25,6 +25,7 @@ use wec_hydro::Hydrodynamics;
 use wec_waves::components::WaveComponents;
 use wec_waves::dispersion::{regular_wave_power, wavenumber};
 
+pub mod drag;
 pub mod multibody;
 pub mod optim;
 
@@ -57,6 +58,23 @@ pub enum FreqError {
     /// Inconsistent sizes or references.
     #[error("{0}")]
     Invalid(String),
+    /// An iteration (e.g. the drag linearisation, MODEL.md §9) did not converge.
+    #[error(
+        "{what} did not converge in {iterations} iterations: relative change {change:.3e} > \
+         tolerance {tolerance:.1e} ({detail})"
+    )]
+    NotConverged {
+        /// What was iterated.
+        what: String,
+        /// Iterations done.
+        iterations: usize,
+        /// The last relative change.
+        change: f64,
+        /// The tolerance asked for.
+        tolerance: f64,
+        /// The state at the end (numbers).
+        detail: String,
+    },
 }
 
 fn out_of_range(field: &str, value: f64, allowed: &str) -> FreqError {

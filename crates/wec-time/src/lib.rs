@@ -13,6 +13,8 @@
 //! * [`state_space`] — vector-fitted state-space radiation;
 //! * [`excitation`] — wave input and excitation synthesis (3.62);
 //! * [`pto`] — the [`Pto`] trait, [`LinearPto`], [`CoulombPto`];
+//! * [`drag`] — quadratic viscous drag as a force element (MODEL.md §9);
+//! * [`compose`] — [`PtoSet`]: several PTOs / force elements with their own powers;
 //! * [`solver`] — the integrator, stick–slip events;
 //! * [`output`] — time series, CSV, summary statistics;
 //! * [`freq`] — frequency-domain power (3.30)/(3.63) for comparison;
@@ -22,6 +24,8 @@
 // Dense small-matrix loops read best with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
+pub mod compose;
+pub mod drag;
 pub mod error;
 pub mod excitation;
 pub mod freq;
@@ -33,6 +37,8 @@ pub mod state_space;
 
 pub mod hydraulic;
 
+pub use compose::PtoSet;
+pub use drag::DragForce;
 pub use error::{TimeError, Warning, WarningKind};
 pub use excitation::WaveInput;
 pub use memory::{MemoryFunctions, MemoryOptions};

@@ -7,7 +7,7 @@
 //! [`spectrum`] (the [`Spectrum`] trait, Pierson–Moskowitz in the chapter's form,
 //! Bretschneider, JONSWAP, tabulated/CSV, moments, Hs, Te, Tp, power per metre),
 //! [`components`] (discrete components, the chapter's 225-component grid, seeded
-//! realisations), [`rng`] (xoshiro256** seeded by SplitMix64), [`quadrature`] (adaptive
+//! realisations), [`kinematics`] (particle velocity below the surface), [`rng`] (xoshiro256** seeded by SplitMix64), [`quadrature`] (adaptive
 //! Gauss–Kronrod used for the moments) and [`error`].
 
 #![warn(missing_docs)]
@@ -15,6 +15,7 @@
 pub mod components;
 pub mod dispersion;
 pub mod error;
+pub mod kinematics;
 pub mod quadrature;
 pub mod rng;
 pub mod spectrum;
