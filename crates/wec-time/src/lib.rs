@@ -14,6 +14,7 @@
 //! * [`excitation`] — wave input and excitation synthesis (3.62);
 //! * [`pto`] — the [`Pto`] trait, [`LinearPto`], [`CoulombPto`];
 //! * [`drag`] — quadratic viscous drag as a force element (MODEL.md §9);
+//! * [`elements`] — force saturation, end stops, declutching (MODEL.md §10);
 //! * [`compose`] — [`PtoSet`]: several PTOs / force elements with their own powers;
 //! * [`solver`] — the integrator, stick–slip events;
 //! * [`output`] — time series, CSV, summary statistics;
@@ -26,6 +27,7 @@
 
 pub mod compose;
 pub mod drag;
+pub mod elements;
 pub mod error;
 pub mod excitation;
 pub mod freq;
@@ -39,6 +41,7 @@ pub mod hydraulic;
 
 pub use compose::PtoSet;
 pub use drag::DragForce;
+pub use elements::{Declutched, EndStop, Saturated};
 pub use error::{TimeError, Warning, WarningKind};
 pub use excitation::WaveInput;
 pub use memory::{MemoryFunctions, MemoryOptions};
