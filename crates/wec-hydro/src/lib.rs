@@ -9,6 +9,7 @@ pub mod checks;
 pub mod data;
 pub mod dof;
 pub mod error;
+pub mod formats;
 pub mod hemisphere;
 pub mod io;
 pub mod model;

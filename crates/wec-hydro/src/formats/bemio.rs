@@ -1,0 +1,1 @@
+//! WEC-Sim BEMIO `.h5` files: reader and writer.
