@@ -25,6 +25,7 @@ use wec_hydro::Hydrodynamics;
 use wec_waves::components::WaveComponents;
 use wec_waves::dispersion::{regular_wave_power, wavenumber};
 
+pub mod control;
 pub mod drag;
 pub mod multibody;
 pub mod optim;
@@ -73,6 +74,14 @@ pub enum FreqError {
         /// The tolerance asked for.
         tolerance: f64,
         /// The state at the end (numbers).
+        detail: String,
+    },
+    /// Control limits that no PTO force can meet together ([`control`]).
+    #[error("infeasible control limits: {constraints} cannot be met together ({detail})")]
+    Infeasible {
+        /// The limits, e.g. `"max_force = 1000 and max_stroke = 0.1"`.
+        constraints: String,
+        /// What the wave does without control, in words.
         detail: String,
     },
 }

@@ -1,0 +1,1078 @@
+//! Pseudo-spectral optimal control with force, stroke and velocity limits (MODEL.md §2, §6;
+//! issue 16), and structured (damping, PI) controllers under the same limits.
+//!
+//! # Formulation
+//!
+//! Over one repeat period `T = 2π/ω₀` of the wave every signal is a truncated Fourier series
+//! on the harmonics `ω_k = k ω₀`, `k = 1 … K` (zero mean). The unknowns are the complex
+//! amplitudes `U_k` (length m, one per PTO) of the forces the PTOs apply along their directions
+//! `e_p` (the columns of `E`, n × m). With linear hydrodynamics (the impedance `Z₀(ω)` of the
+//! [`Device`] with every PTO law removed, (3.18), (3.74)) the motion is affine in `U`:
+//!
+//! `X_k = Z₀(ω_k)⁻¹ (F_e,k + E U_k)`, stroke `Y_k = Eᵀ X_k = Y_oc,k + H_k U_k`,
+//! `H_k = Eᵀ Z₀(ω_k)⁻¹ E`, velocity `V_k = iω_k Y_k`,
+//!
+//! and the mean power absorbed by the PTOs (3.29), `P̄ = −½ Σ_k Re(U_kᴴ V_k)`, is a quadratic
+//! function of the real and imaginary parts of the `U_k`:
+//!
+//! `−P̄ = ½ Σ_k [ U_kᴴ G_k U_k + Re(U_kᴴ iω_k Y_oc,k) ]`, `G_k = ½ iω_k (H_k − H_kᴴ)` (Hermitian).
+//!
+//! **Convexity.** `H − Hᴴ = Eᵀ Z₀⁻¹ (Z₀ᴴ − Z₀) Z₀⁻ᴴ E = −2iω Eᵀ Z₀⁻¹ B_t Z₀⁻ᴴ E` with the
+//! total damping `B_t = B(ω) + B_m (+ drive-train friction)`, so `G_k = ω_k² Eᵀ Z₀⁻¹ B_t Z₀⁻ᴴ E`
+//! is positive semi-definite whenever `B_t` is: maximising mean power is a **convex** QP. For
+//! one DOF `G = ω²B/|Z₀|² > 0`, and the unconstrained optimum `U = −iωY_oc/(2G)` gives
+//! `P̄ = |F_e|²/(8B)` — the reactive-control result (3.34)–(3.37). Tabulated BEM damping may be
+//! slightly indefinite; each `G_k` is checked: eigenvalues below `−10⁻⁸ ×` its largest are an
+//! error naming the frequency, smaller negative ones (round-off) are clipped to zero.
+//!
+//! The limits `|u_p(t_j)| ≤ F`, `|y_p(t_j)| ≤ S`, `|ẏ_p(t_j)| ≤ V` are imposed at `N_c`
+//! equally spaced collocation points `t_j = jT/N_c` (default `N_c = 4K`); each is a pair of
+//! linear inequalities in the Fourier coefficients.
+//!
+//! **Losses** ([`DriveTrain`]): a gear (ratio `N`, rad/m), generator torque constant `k_t`
+//! (N·m/A), winding resistance `R` (Ω), shaft inertia `J` (kg·m²) and viscous friction `b`
+//! (N·m·s/rad). The decision variable is then the generator force `u_g = N τ_g`; inertia and
+//! friction act on the stroke as the mass `N²J` and damping `N²b` (added to `Z₀`, keeping the QP
+//! convex), and the electrical power is `P_e = −u_g ẏ − R (u_g / (N k_t))²`: the winding loss
+//! adds `½ α Σ|U_k|²`, `α = R/(N k_t)²`, to `−P̄`. Force limits apply to `u_g`.
+//!
+//! # Solver
+//!
+//! The QP is solved by the interior-point solver of the `clarabel` crate (pure Rust, conic
+//! and QP, actively maintained; see docs/dependencies.md for what else was tried). Variables are
+//! scaled by the excitation force along the PTOs and each constraint row by its limit. On
+//! primal infeasibility the constraint kinds are re-solved in subsets to name the smallest
+//! combination that cannot be met ([`FreqError::Infeasible`]).
+//!
+//! Not modelled here: a mean (zero-frequency) force or offset, instantaneous-power limits
+//! (bilinear, non-convex) and non-linear hydrodynamics.
+
+use std::time::Instant;
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    SupportedConeT,
+};
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use wec_waves::components::WaveComponents;
+
+use crate::{out_of_range, Device, FreqError};
+
+/// Limits on every PTO, enforced at the collocation points (`None`: unlimited).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PtoLimits {
+    /// Largest |PTO force| [N or N·m].
+    pub max_force: Option<f64>,
+    /// Largest |stroke| `|eᵀξ|` [m or rad].
+    pub max_stroke: Option<f64>,
+    /// Largest |stroke velocity| [m/s or rad/s].
+    pub max_velocity: Option<f64>,
+}
+
+impl PtoLimits {
+    fn validate(&self) -> Result<(), FreqError> {
+        for (name, v) in [
+            ("max_force", self.max_force),
+            ("max_stroke", self.max_stroke),
+            ("max_velocity", self.max_velocity),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(out_of_range(name, v, "a finite number > 0"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Drive train and generator of every PTO (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DriveTrain {
+    /// Gear ratio N: shaft speed per stroke velocity [rad/m] (> 0).
+    pub gear_ratio: f64,
+    /// Generator torque constant k_t [N·m/A] (> 0).
+    pub torque_constant: f64,
+    /// Winding resistance R [Ω] (≥ 0).
+    pub winding_resistance: f64,
+    /// Shaft inertia J [kg·m²] (≥ 0).
+    pub inertia: f64,
+    /// Shaft viscous friction b [N·m·s/rad] (≥ 0).
+    pub friction: f64,
+}
+
+impl DriveTrain {
+    /// A lossless, massless drive train (N = k_t = 1, R = J = b = 0).
+    pub fn ideal() -> Self {
+        DriveTrain {
+            gear_ratio: 1.0,
+            torque_constant: 1.0,
+            winding_resistance: 0.0,
+            inertia: 0.0,
+            friction: 0.0,
+        }
+    }
+
+    /// Winding-loss coefficient `α = R/(N k_t)²` [W/N²]: mean loss `α ⟨u_g²⟩`.
+    pub fn loss_coefficient(&self) -> f64 {
+        self.winding_resistance / (self.gear_ratio * self.torque_constant).powi(2)
+    }
+
+    fn validate(&self) -> Result<(), FreqError> {
+        let pos = |n: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(out_of_range(n, v, "a finite number > 0"))
+            }
+        };
+        let nonneg = |n: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(out_of_range(n, v, "a finite number >= 0"))
+            }
+        };
+        pos("gear_ratio", self.gear_ratio)?;
+        pos("torque_constant", self.torque_constant)?;
+        nonneg("winding_resistance", self.winding_resistance)?;
+        nonneg("inertia", self.inertia)?;
+        nonneg("friction", self.friction)
+    }
+}
+
+/// What is maximised.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Objective {
+    /// Mean mechanical power into the generators, `−⟨u_g ẏ⟩` (3.29) [W].
+    #[default]
+    Mechanical,
+    /// Mean electrical power, mechanical minus winding loss [W].
+    Electrical,
+}
+
+/// Settings of an optimal-control problem.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControlOptions {
+    /// Fundamental ω₀ [rad/s]; `None`: the regular wave's frequency, or for several
+    /// components their common spacing (every component must be a multiple of ω₀).
+    pub fundamental: Option<f64>,
+    /// Number of harmonics K; `None`: 10 for a regular wave (odd harmonics carry the clipped
+    /// shapes), else the highest component's index; capped by the hydrodynamic data range.
+    pub harmonics: Option<usize>,
+    /// Number of collocation points per period; `None`: 4K (at least 16).
+    pub collocation: Option<usize>,
+    /// Limits applied to every PTO.
+    pub limits: PtoLimits,
+    /// Drive train of every PTO; `None`: ideal.
+    pub drive_train: Option<DriveTrain>,
+    /// Objective.
+    pub objective: Objective,
+    /// Refine the collocation: after each solve, add the points of a 16 N_c grid where a
+    /// limit is exceeded by more than 10⁻⁶ of it and solve again (at most 20 rounds), so the
+    /// limits hold between the collocation points too. `false`: limits at the N_c points only
+    /// (as WecOptTool does).
+    pub refine: bool,
+}
+
+impl Default for ControlOptions {
+    fn default() -> Self {
+        ControlOptions {
+            fundamental: None,
+            harmonics: None,
+            collocation: None,
+            limits: PtoLimits::default(),
+            drive_train: None,
+            objective: Objective::Mechanical,
+            refine: true,
+        }
+    }
+}
+
+/// Which limits hold with equality somewhere over the period (to 10⁻⁵ relative).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ActiveConstraints {
+    /// The force limit.
+    pub force: bool,
+    /// The stroke limit.
+    pub stroke: bool,
+    /// The velocity limit.
+    pub velocity: bool,
+}
+
+/// A periodic control and the motion it produces (optimal or structured).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ControlSolution {
+    /// Fundamental ω₀ [rad/s]; period `2π/ω₀`.
+    pub fundamental: f64,
+    /// Harmonic frequencies `ω_k = kω₀` [rad/s].
+    pub omega: Vec<f64>,
+    /// PTO (generator) force amplitudes `U_k` [N], per harmonic, length m.
+    pub force: Vec<DVector<Complex64>>,
+    /// Stroke amplitudes `Y_k = EᵀX_k` [m], per harmonic.
+    pub stroke: Vec<DVector<Complex64>>,
+    /// DOF displacement amplitudes `X_k` [m, rad], per harmonic.
+    pub displacement: Vec<DVector<Complex64>>,
+    /// Mean mechanical power into the generators `−⟨u_g·ẏ⟩` [W].
+    pub power_mechanical: f64,
+    /// Mean power absorbed from the waves at the bodies (adds drive-train friction) [W].
+    pub power_absorbed: f64,
+    /// Mean electrical power (mechanical minus winding loss) [W].
+    pub power_electrical: f64,
+    /// The objective's value [W].
+    pub objective_w: f64,
+    /// Largest |force| per PTO over the period (fine grid of 16 N_c points) [N].
+    pub force_max: Vec<f64>,
+    /// Largest |stroke| per PTO [m].
+    pub stroke_max: Vec<f64>,
+    /// Largest |stroke velocity| per PTO [m/s].
+    pub velocity_max: Vec<f64>,
+    /// Largest |displacement| per DOF [m, rad].
+    pub displacement_max: Vec<f64>,
+    /// Active limits (judged at the collocation points).
+    pub active: ActiveConstraints,
+    /// Interior-point iterations (0 for a structured controller).
+    pub iterations: u32,
+    /// Wall time of the QP solve [s] (set-up excluded).
+    pub solve_time_s: f64,
+}
+
+impl ControlSolution {
+    /// Period `2π/ω₀` [s].
+    pub fn period(&self) -> f64 {
+        std::f64::consts::TAU / self.fundamental
+    }
+
+    /// PTO forces at times `t` [s]: `u_p(t) = Σ_k Re(U_{p,k} e^{iω_k t})`; `[pto][time]`.
+    pub fn force_series(&self, t: &[f64]) -> Vec<Vec<f64>> {
+        series(&self.omega, &self.force, t)
+    }
+
+    /// Strokes at times `t` [s]; `[pto][time]`.
+    pub fn stroke_series(&self, t: &[f64]) -> Vec<Vec<f64>> {
+        series(&self.omega, &self.stroke, t)
+    }
+
+    /// DOF displacements at times `t` [s]; `[dof][time]`.
+    pub fn displacement_series(&self, t: &[f64]) -> Vec<Vec<f64>> {
+        series(&self.omega, &self.displacement, t)
+    }
+}
+
+fn series(omega: &[f64], amp: &[DVector<Complex64>], t: &[f64]) -> Vec<Vec<f64>> {
+    let m = amp.first().map_or(0, |a| a.len());
+    (0..m)
+        .map(|p| {
+            t.iter()
+                .map(|&t| {
+                    omega
+                        .iter()
+                        .zip(amp)
+                        .map(|(&w, a)| (a[p] * Complex64::from_polar(1.0, w * t)).re)
+                        .sum()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A closed-loop linear controller `u = −C ẏ − K y` on every PTO (the same C, K on each).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearLaw {
+    /// Damping C [N·s/m].
+    pub damping: f64,
+    /// Stiffness K [N/m] (negative: reactive).
+    pub stiffness: f64,
+}
+
+/// Result of a structured-controller search.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StructuredResult {
+    /// The best law found.
+    pub law: LinearLaw,
+    /// Its periodic response.
+    pub solution: ControlSolution,
+    /// Number of laws evaluated.
+    pub evaluations: usize,
+}
+
+/// A pseudo-spectral optimal-control problem: a device in a periodic sea (module docs).
+pub struct ControlProblem {
+    omega: Vec<f64>,
+    /// n × n LU-solvable impedances Z₀(ω_k), with drive train.
+    z0: Vec<DMatrix<Complex64>>,
+    e: DMatrix<f64>,
+    fe: Vec<DVector<Complex64>>,
+    h: Vec<DMatrix<Complex64>>,
+    y_oc: Vec<DVector<Complex64>>,
+    collocation: usize,
+    limits: PtoLimits,
+    alpha: f64,
+    friction: f64,
+    objective: Objective,
+    fundamental: f64,
+    /// Per-harmonic Hermitian G_k (clipped).
+    g: Vec<DMatrix<Complex64>>,
+    /// Phase table on the fine grid of 16 N_c points per period.
+    fine_phase: Vec<Complex64>,
+    fine_t: Vec<f64>,
+    refine: bool,
+}
+
+impl ControlProblem {
+    /// Set up the problem for `device` (its PTO directions; their C and K are replaced by the
+    /// control) in the periodic sea `sea` (its heading overrides the device's).
+    pub fn new(
+        device: &Device,
+        sea: &WaveComponents,
+        options: &ControlOptions,
+    ) -> Result<Self, FreqError> {
+        device.validate()?;
+        options.limits.validate()?;
+        let dt = options.drive_train.clone().unwrap_or_else(DriveTrain::ideal);
+        dt.validate()?;
+        sea.validate()
+            .map_err(|e| FreqError::Invalid(format!("sea state: {e}")))?;
+        let m = device.ptos.len();
+        if m == 0 {
+            return Err(FreqError::Invalid(
+                "optimal control needs at least one PTO".into(),
+            ));
+        }
+        if sea.is_empty() {
+            return Err(FreqError::Invalid("the sea state has no components".into()));
+        }
+        let n = device.n();
+        // The fundamental.
+        let w0 = match options.fundamental {
+            Some(w) => crate::require_positive("fundamental", w)?,
+            None if sea.len() == 1 => sea.omega[0],
+            None => {
+                let d = sea.delta_omega[0];
+                if !(d > 0.0) {
+                    return Err(FreqError::Invalid(
+                        "give the fundamental: the components have no spacing".into(),
+                    ));
+                }
+                d
+            }
+        };
+        // Component → harmonic index.
+        let mut idx = Vec::with_capacity(sea.len());
+        for &w in &sea.omega {
+            let r = w / w0;
+            let k = r.round();
+            if k < 1.0 || (r - k).abs() > 1e-6 * r.max(1.0) {
+                return Err(FreqError::Invalid(format!(
+                    "wave component omega = {w} rad/s is not a multiple of the fundamental \
+                     {w0} rad/s: optimal control needs a periodic sea (components at k·ω₀)"
+                )));
+            }
+            idx.push(k as usize);
+        }
+        let kmax_wave = *idx.iter().max().unwrap();
+        let (lo, hi) = device.hydro.omega_range();
+        let k_data = ((hi * (1.0 + 1e-9)) / w0).floor().min(1e6) as usize;
+        let nh = match options.harmonics {
+            Some(k) => {
+                if k < kmax_wave {
+                    return Err(out_of_range(
+                        "harmonics",
+                        k as f64,
+                        &format!(">= {kmax_wave} (the highest wave component's harmonic)"),
+                    ));
+                }
+                k
+            }
+            None if sea.len() == 1 => 10.max(kmax_wave).min(k_data.max(kmax_wave)),
+            None => kmax_wave,
+        };
+        if nh == 0 || nh > 2000 {
+            return Err(out_of_range("harmonics", nh as f64, "1 to 2000"));
+        }
+        if w0 < lo * (1.0 - 1e-9) || nh as f64 * w0 > hi * (1.0 + 1e-9) {
+            return Err(FreqError::Invalid(format!(
+                "harmonics {w0} to {} rad/s are outside the hydrodynamic data ({lo} to {hi} rad/s)",
+                nh as f64 * w0
+            )));
+        }
+        let nc = options.collocation.unwrap_or((4 * nh).max(16));
+        if nc < 2 * nh + 1 || nc > 100_000 {
+            return Err(out_of_range(
+                "collocation",
+                nc as f64,
+                &format!("{} to 100000 (more than 2 per harmonic)", 2 * nh + 1),
+            ));
+        }
+        let fine_t = fine_times(w0, 16 * nc);
+        // The device without PTO laws, plus the drive train.
+        let mut dev = device.clone();
+        let n2 = dt.gear_ratio * dt.gear_ratio;
+        for p in dev.ptos.iter_mut() {
+            p.damping = n2 * dt.friction;
+            p.stiffness = 0.0;
+            let eet = &p.direction * p.direction.transpose();
+            dev.extra_mass += eet * (n2 * dt.inertia);
+        }
+        dev.heading = sea.heading;
+        let e = DMatrix::from_fn(n, m, |i, j| device.ptos[j].direction[i]);
+        let ec = e.map(Complex64::from);
+        let mut fe = vec![DVector::<Complex64>::zeros(n); nh];
+        for (c, &k) in idx.iter().enumerate() {
+            let g = dev.excitation(sea.omega[c]);
+            let a = Complex64::from_polar(sea.amplitude[c], sea.phase[c]);
+            fe[k - 1] += g * a;
+        }
+        let mut omega = Vec::with_capacity(nh);
+        let mut z0 = Vec::with_capacity(nh);
+        let mut h = Vec::with_capacity(nh);
+        let mut y_oc = Vec::with_capacity(nh);
+        let mut g = Vec::with_capacity(nh);
+        for k in 1..=nh {
+            let w = k as f64 * w0;
+            let z = dev.impedance(w);
+            let lu = z.clone().lu();
+            let ze = lu.solve(&ec).ok_or(FreqError::Singular(w))?;
+            let zf = lu.solve(&fe[k - 1]).ok_or(FreqError::Singular(w))?;
+            let hk = ec.transpose() * ze;
+            let yk = ec.transpose() * zf;
+            if hk.iter().chain(yk.iter()).any(|v| !v.is_finite()) {
+                return Err(FreqError::Singular(w));
+            }
+            let gk = (&hk - hk.adjoint()) * Complex64::new(0.0, 0.5 * w);
+            let gk = clip_psd(&gk, w)?;
+            omega.push(w);
+            z0.push(z);
+            h.push(hk);
+            y_oc.push(yk);
+            g.push(gk);
+        }
+        Ok(ControlProblem {
+            omega,
+            z0,
+            e,
+            fe,
+            h,
+            y_oc,
+            collocation: nc,
+            limits: options.limits.clone(),
+            alpha: match options.objective {
+                Objective::Electrical => dt.loss_coefficient(),
+                Objective::Mechanical => 0.0,
+            },
+            friction: n2 * dt.friction,
+            objective: options.objective,
+            fundamental: w0,
+            g,
+            fine_phase: phase_table(&fine_t, w0, nh),
+            fine_t,
+            refine: options.refine,
+        })
+    }
+
+    /// Signals at the times of a phase table (`table[j·K + k] = e^{iω_k t_j}`); `[row][time]`.
+    fn table_series(&self, amp: &[DVector<Complex64>], table: &[Complex64]) -> Vec<Vec<f64>> {
+        let nh = self.harmonics();
+        let m = amp.first().map_or(0, |a| a.len());
+        let nt = table.len() / nh.max(1);
+        (0..m)
+            .map(|p| {
+                (0..nt)
+                    .map(|j| {
+                        let row = &table[j * nh..(j + 1) * nh];
+                        row.iter().zip(amp).map(|(e, a)| (a[p] * e).re).sum()
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Number of harmonics K.
+    pub fn harmonics(&self) -> usize {
+        self.omega.len()
+    }
+
+    /// Number of collocation points per period.
+    pub fn collocation(&self) -> usize {
+        self.collocation
+    }
+
+    /// Number of PTOs m.
+    pub fn n_ptos(&self) -> usize {
+        self.e.ncols()
+    }
+
+    /// The unconstrained optimum of the objective in closed form, harmonic by harmonic:
+    /// `Σ_k ⅛ c_kᴴ (G_k + αI)⁻¹ c_k`, `c_k = iω_k Y_oc,k`; for one DOF without losses
+    /// `Σ_k |F_e,k|²/(8B)` (3.37) [W].
+    pub fn unconstrained_power(&self) -> f64 {
+        let m = self.n_ptos();
+        let mut p = 0.0;
+        for k in 0..self.harmonics() {
+            let c = self.y_oc[k].map(|y| y * Complex64::new(0.0, self.omega[k]));
+            let gk = &self.g[k] + DMatrix::<Complex64>::identity(m, m) * Complex64::from(self.alpha);
+            // min ½(Uᴴ G U + Re(Uᴴ c)) → G U = −c/2, value −⅛ cᴴ G⁻¹ c.
+            if let Some(u) = gk.lu().solve(&c) {
+                let s: Complex64 = c.iter().zip(u.iter()).map(|(a, b)| a.conj() * b).sum();
+                if s.re.is_finite() {
+                    p += 0.125 * s.re;
+                }
+            }
+        }
+        p
+    }
+
+    /// Evaluate a given periodic PTO force (amplitudes `U_k`, per harmonic, length m).
+    pub fn evaluate(&self, force: &[DVector<Complex64>]) -> ControlSolution {
+        let m = self.n_ptos();
+        let nh = self.harmonics();
+        let mut stroke = Vec::with_capacity(nh);
+        let mut disp = Vec::with_capacity(nh);
+        let ec = self.e.map(Complex64::from);
+        let mut p_mech = 0.0;
+        let mut loss = 0.0;
+        let mut fric = 0.0;
+        for k in 0..nh {
+            let u = &force[k];
+            let y = &self.y_oc[k] + &self.h[k] * u;
+            let rhs = &self.fe[k] + &ec * u;
+            let x = self.z0[k]
+                .clone()
+                .lu()
+                .solve(&rhs)
+                .unwrap_or_else(|| DVector::zeros(rhs.len()));
+            let w = self.omega[k];
+            let iw = Complex64::new(0.0, w);
+            for p in 0..m {
+                p_mech -= 0.5 * (u[p].conj() * iw * y[p]).re;
+                loss += 0.5 * u[p].norm_sqr();
+                fric += 0.5 * w * w * y[p].norm_sqr();
+            }
+            stroke.push(y);
+            disp.push(x);
+        }
+        let dt_loss = match self.objective {
+            Objective::Electrical => self.alpha * loss,
+            Objective::Mechanical => 0.0,
+        };
+        let p_elec = p_mech - dt_loss;
+        let objective_w = match self.objective {
+            Objective::Mechanical => p_mech,
+            Objective::Electrical => p_elec,
+        };
+        let mut sol = ControlSolution {
+            fundamental: self.fundamental,
+            omega: self.omega.clone(),
+            force: force.to_vec(),
+            stroke,
+            displacement: disp,
+            power_mechanical: p_mech,
+            power_absorbed: p_mech + self.friction * fric,
+            power_electrical: p_elec,
+            objective_w,
+            force_max: vec![],
+            stroke_max: vec![],
+            velocity_max: vec![],
+            displacement_max: vec![],
+            active: ActiveConstraints::default(),
+            iterations: 0,
+            solve_time_s: 0.0,
+        };
+        let vel: Vec<DVector<Complex64>> = sol
+            .stroke
+            .iter()
+            .zip(&sol.omega)
+            .map(|(y, &w)| y * Complex64::new(0.0, w))
+            .collect();
+        let fine = &self.fine_phase;
+        sol.force_max = abs_max(&self.table_series(&sol.force, fine));
+        sol.stroke_max = abs_max(&self.table_series(&sol.stroke, fine));
+        sol.velocity_max = abs_max(&self.table_series(&vel, fine));
+        sol.displacement_max = abs_max(&self.table_series(&sol.displacement, fine));
+        // Active limits, judged on the fine grid (the constraints hold there after refinement).
+        let hit = |lim: Option<f64>, v: &[f64]| {
+            lim.is_some_and(|l| v.iter().any(|&x| x >= l * (1.0 - 1e-5)))
+        };
+        sol.active = ActiveConstraints {
+            force: hit(self.limits.max_force, &sol.force_max),
+            stroke: hit(self.limits.max_stroke, &sol.stroke_max),
+            velocity: hit(self.limits.max_velocity, &sol.velocity_max),
+        };
+        sol
+    }
+
+    /// Solve the constrained optimum (module docs). Errors: [`FreqError::Infeasible`] naming
+    /// the limits that cannot be met together; [`FreqError::Invalid`] if the solver fails.
+    pub fn solve(&self) -> Result<ControlSolution, FreqError> {
+        let kinds = [
+            self.limits.max_force.is_some(),
+            self.limits.max_stroke.is_some(),
+            self.limits.max_velocity.is_some(),
+        ];
+        let mut extra: Vec<f64> = Vec::new();
+        let mut iterations = 0;
+        let mut time = 0.0;
+        for _round in 0..20 {
+            let mut s = match self.solve_with(kinds, &extra)? {
+                Ok(s) => s,
+                Err(()) => return Err(self.explain_infeasible(kinds)),
+            };
+            iterations += s.iterations;
+            time += s.solve_time_s;
+            s.iterations = iterations;
+            s.solve_time_s = time;
+            if !self.refine {
+                return Ok(s);
+            }
+            let new = self.violations(&s);
+            if new.is_empty() {
+                return Ok(s);
+            }
+            extra.extend(new);
+        }
+        Err(FreqError::Invalid(
+            "the collocation refinement did not settle in 20 rounds; give more collocation points"
+                .into(),
+        ))
+    }
+
+    /// Times of the fine grid where a limit is exceeded (local peaks of the excess).
+    fn violations(&self, s: &ControlSolution) -> Vec<f64> {
+        let vel: Vec<DVector<Complex64>> = s
+            .stroke
+            .iter()
+            .zip(&s.omega)
+            .map(|(y, &w)| y * Complex64::new(0.0, w))
+            .collect();
+        let mut out = Vec::new();
+        for (lim, amp) in [
+            (self.limits.max_force, &s.force),
+            (self.limits.max_stroke, &s.stroke),
+            (self.limits.max_velocity, &vel),
+        ] {
+            let Some(l) = lim else { continue };
+            for sig in self.table_series(amp, &self.fine_phase) {
+                let n = sig.len();
+                for j in 0..n {
+                    let a = sig[j].abs();
+                    if a > l * (1.0 + 1e-6)
+                        && a >= sig[(j + n - 1) % n].abs()
+                        && a >= sig[(j + 1) % n].abs()
+                    {
+                        out.push(self.fine_t[j]);
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn explain_infeasible(&self, kinds: [bool; 3]) -> FreqError {
+        let names = ["max_force", "max_stroke", "max_velocity"];
+        let vals = [
+            self.limits.max_force,
+            self.limits.max_stroke,
+            self.limits.max_velocity,
+        ];
+        // Smallest subset of the given limits that is infeasible on its own.
+        let mut best: Option<[bool; 3]> = None;
+        for mask in 1u32..8 {
+            let sub = [mask & 1 != 0, mask & 2 != 0, mask & 4 != 0];
+            if (0..3).any(|i| sub[i] && !kinds[i]) {
+                continue;
+            }
+            let size = sub.iter().filter(|&&b| b).count();
+            if best.is_some_and(|b| b.iter().filter(|&&x| x).count() <= size) {
+                continue;
+            }
+            if matches!(self.solve_with(sub, &[]), Ok(Err(()))) {
+                best = Some(sub);
+            }
+        }
+        let sub = best.unwrap_or(kinds);
+        let list: Vec<String> = (0..3)
+            .filter(|&i| sub[i])
+            .map(|i| format!("{} = {}", names[i], vals[i].unwrap_or(f64::NAN)))
+            .collect();
+        // What the wave does with no PTO force, for the message.
+        let free = self.evaluate(&vec![DVector::zeros(self.n_ptos()); self.harmonics()]);
+        FreqError::Infeasible {
+            constraints: list.join(" and "),
+            detail: format!(
+                "with zero PTO force the largest stroke is {:.4} m; the excitation needs more \
+                 force than allowed to hold the motion within the limits",
+                free.stroke_max.iter().fold(0.0f64, |a, &b| a.max(b))
+            ),
+        }
+    }
+
+    /// Solve with a subset of the limit kinds; `Ok(Err(()))` when primal infeasible.
+    #[allow(clippy::type_complexity)]
+    fn solve_with(
+        &self,
+        kinds: [bool; 3],
+        extra: &[f64],
+    ) -> Result<Result<ControlSolution, ()>, FreqError> {
+        let m = self.n_ptos();
+        let nh = self.harmonics();
+        let nv = 2 * m * nh;
+        // Scale of the forces: the excitation along the PTOs (or 1 N in calm water).
+        let fscale = {
+            let s: f64 = self
+                .h
+                .iter()
+                .zip(&self.y_oc)
+                .map(|(h, y)| {
+                    let f = h.clone().lu().solve(y).unwrap_or_else(|| y.clone());
+                    f.norm_squared()
+                })
+                .sum::<f64>()
+                .sqrt();
+            if s.is_finite() && s > 0.0 {
+                s
+            } else {
+                1.0
+            }
+        };
+        // Objective: x = [Re U_k; Im U_k] / fscale per harmonic, blocks of 2m.
+        let mut pd = DMatrix::<f64>::zeros(nv, nv);
+        let mut q = vec![0.0; nv];
+        for k in 0..nh {
+            let gk = &self.g[k];
+            let o = 2 * m * k;
+            for i in 0..m {
+                for j in 0..m {
+                    let gr = gk[(i, j)].re + if i == j { self.alpha } else { 0.0 };
+                    let gi = gk[(i, j)].im;
+                    pd[(o + i, o + j)] = gr;
+                    pd[(o + m + i, o + m + j)] = gr;
+                    pd[(o + i, o + m + j)] = -gi;
+                    pd[(o + m + i, o + j)] = gi;
+                }
+            }
+            let iw = Complex64::new(0.0, self.omega[k]);
+            for i in 0..m {
+                let c = iw * self.y_oc[k][i];
+                q[o + i] = 0.5 * c.re;
+                q[o + m + i] = 0.5 * c.im;
+            }
+        }
+        // Scale: P_x = fscale² P, q_x = fscale q, then divide by pscale.
+        let mut pscale = 0.0f64;
+        for v in pd.iter() {
+            pscale = pscale.max((v * fscale * fscale).abs());
+        }
+        for v in &q {
+            pscale = pscale.max((v * fscale).abs());
+        }
+        if !(pscale.is_finite() && pscale > 0.0) {
+            pscale = 1.0;
+        }
+        let pd = pd * (fscale * fscale / pscale);
+        let q: Vec<f64> = q.iter().map(|v| v * fscale / pscale).collect();
+        // Constraints at collocation points.
+        let mut tc = fine_times(self.fundamental, self.collocation);
+        tc.extend_from_slice(extra);
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        let mut b: Vec<f64> = Vec::new();
+        let mut push_pair = |row: Vec<f64>, c0: f64, lim: f64, rows: &mut Vec<Vec<f64>>| {
+            // c0 + row·x ≤ lim and −c0 − row·x ≤ lim, each row scaled by 1/lim.
+            let r: Vec<f64> = row.iter().map(|v| v / lim).collect();
+            rows.push(r.clone());
+            b.push(1.0 - c0 / lim);
+            rows.push(r.iter().map(|v| -v).collect());
+            b.push(1.0 + c0 / lim);
+        };
+        for p in 0..m {
+            for &t in &tc {
+                if kinds[0] {
+                    let lim = self.limits.max_force.unwrap();
+                    let mut row = vec![0.0; nv];
+                    for k in 0..nh {
+                        let ph = Complex64::from_polar(1.0, self.omega[k] * t);
+                        let o = 2 * m * k;
+                        // u = Re(U e^{iωt}) = Re U cos − Im U sin.
+                        row[o + p] = ph.re * fscale;
+                        row[o + m + p] = -ph.im * fscale;
+                    }
+                    push_pair(row, 0.0, lim, &mut rows);
+                }
+                for (kind, lim, deriv) in [
+                    (kinds[1], self.limits.max_stroke, false),
+                    (kinds[2], self.limits.max_velocity, true),
+                ] {
+                    if !kind {
+                        continue;
+                    }
+                    let lim = lim.unwrap();
+                    let mut row = vec![0.0; nv];
+                    let mut c0 = 0.0;
+                    for k in 0..nh {
+                        let w = self.omega[k];
+                        let f = if deriv {
+                            Complex64::new(0.0, w)
+                        } else {
+                            Complex64::new(1.0, 0.0)
+                        };
+                        let ph = Complex64::from_polar(1.0, w * t) * f;
+                        c0 += (self.y_oc[k][p] * ph).re;
+                        let o = 2 * m * k;
+                        for j in 0..m {
+                            let hp = self.h[k][(p, j)] * ph;
+                            row[o + j] = hp.re * fscale;
+                            row[o + m + j] = -hp.im * fscale;
+                        }
+                    }
+                    push_pair(row, c0, lim, &mut rows);
+                }
+            }
+        }
+        let p_csc = dense_to_csc_upper(&pd);
+        let a_csc = rows_to_csc(&rows, nv);
+        let cones: Vec<SupportedConeT<f64>> = if rows.is_empty() {
+            vec![]
+        } else {
+            vec![NonnegativeConeT(rows.len())]
+        };
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(200)
+            .build()
+            .map_err(|e| FreqError::Invalid(format!("solver settings: {e}")))?;
+        let start = Instant::now();
+        let mut solver = DefaultSolver::new(&p_csc, &q, &a_csc, &b, &cones, settings)
+            .map_err(|e| FreqError::Invalid(format!("QP set-up failed: {e}")))?;
+        solver.solve();
+        let elapsed = start.elapsed().as_secs_f64();
+        let st = solver.solution.status;
+        match st {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                return Ok(Err(()))
+            }
+            other => {
+                return Err(FreqError::Invalid(format!(
+                    "the optimal-control QP did not converge: {other:?}"
+                )))
+            }
+        }
+        let x = &solver.solution.x;
+        let force: Vec<DVector<Complex64>> = (0..nh)
+            .map(|k| {
+                let o = 2 * m * k;
+                DVector::from_fn(m, |p, _| {
+                    Complex64::new(x[o + p], x[o + m + p]) * fscale
+                })
+            })
+            .collect();
+        let mut sol = self.evaluate(&force);
+        sol.iterations = solver.solution.iterations;
+        sol.solve_time_s = elapsed;
+        Ok(Ok(sol))
+    }
+
+    /// Closed-loop response of the linear law `u = −C ẏ − K y` on every PTO, harmonic by
+    /// harmonic: `Y_k = (I + H_k Z_p)⁻¹ Y_oc,k`, `Z_p = K + iω_k C`. `None` if singular.
+    pub fn linear_law(&self, law: LinearLaw) -> Option<ControlSolution> {
+        let m = self.n_ptos();
+        let mut force = Vec::with_capacity(self.harmonics());
+        for k in 0..self.harmonics() {
+            let zp = Complex64::new(law.stiffness, self.omega[k] * law.damping);
+            let a = DMatrix::<Complex64>::identity(m, m) + &self.h[k] * zp;
+            let y = a.lu().solve(&self.y_oc[k])?;
+            force.push(y.map(|v| -zp * v));
+        }
+        Some(self.evaluate(&force))
+    }
+
+    fn feasible(&self, s: &ControlSolution, slack: f64) -> bool {
+        let ok = |lim: Option<f64>, v: &[f64]| {
+            lim.is_none_or(|l| v.iter().all(|&x| x <= l * (1.0 + slack)))
+        };
+        ok(self.limits.max_force, &s.force_max)
+            && ok(self.limits.max_stroke, &s.stroke_max)
+            && ok(self.limits.max_velocity, &s.velocity_max)
+    }
+
+    /// The best damping-only law (`K = 0`) that respects the limits (judged on the fine
+    /// grid), by a scan of `ln C` over 10⁻⁴…10⁴ × the single-harmonic optimum followed by
+    /// golden-section refinement. `None` if no damping is feasible.
+    pub fn best_damping(&self) -> Option<StructuredResult> {
+        self.structured_search(false)
+    }
+
+    /// The best PI law (damping and stiffness) that respects the limits: a 2-D scan of
+    /// `(ln C, K)` and two zoomed rescans around the best feasible point.
+    pub fn best_pi(&self) -> Option<StructuredResult> {
+        self.structured_search(true)
+    }
+
+    fn structured_search(&self, with_k: bool) -> Option<StructuredResult> {
+        // Reference scales from the dominant harmonic of the first PTO.
+        let kd = (0..self.harmonics())
+            .max_by(|&a, &b| {
+                self.y_oc[a][0]
+                    .norm()
+                    .partial_cmp(&self.y_oc[b][0].norm())
+                    .unwrap()
+            })
+            .unwrap_or(0);
+        let w = self.omega[kd];
+        let zs = Complex64::new(1.0, 0.0) / self.h[kd][(0, 0)];
+        let c0 = (zs.norm() / w).max(1e-9);
+        let k0 = zs.re.abs().max(c0 * w);
+        let mut evals = 0usize;
+        let mut best: Option<(f64, LinearLaw, ControlSolution)> = None;
+        let mut try_law = |law: LinearLaw, best: &mut Option<(f64, LinearLaw, ControlSolution)>| {
+            evals += 1;
+            if let Some(s) = self.linear_law(law) {
+                if self.feasible(&s, 1e-9) && best.as_ref().is_none_or(|b| s.objective_w > b.0) {
+                    *best = Some((s.objective_w, law, s));
+                }
+            }
+        };
+        let (lc_lo, lc_hi) = ((c0 * 1e-4).ln(), (c0 * 1e4).ln());
+        let nc = if with_k { 81 } else { 801 };
+        let nk = if with_k { 81 } else { 1 };
+        let (mut klo, mut khi) = (-3.0 * k0, 3.0 * k0);
+        let (mut clo, mut chi) = (lc_lo, lc_hi);
+        for round in 0..6 {
+            for i in 0..nc {
+                let lc = clo + (chi - clo) * i as f64 / (nc - 1) as f64;
+                for j in 0..nk {
+                    let k = if with_k {
+                        klo + (khi - klo) * j as f64 / (nk - 1) as f64
+                    } else {
+                        0.0
+                    };
+                    try_law(
+                        LinearLaw {
+                            damping: lc.exp(),
+                            stiffness: k,
+                        },
+                        &mut best,
+                    );
+                }
+            }
+            let (_, law, _) = best.as_ref()?;
+            let dc = (chi - clo) / (nc - 1) as f64 * 2.0;
+            let lc = law.damping.ln();
+            clo = lc - dc;
+            chi = lc + dc;
+            if with_k {
+                let dk = (khi - klo) / (nk - 1) as f64 * 2.0;
+                klo = law.stiffness - dk;
+                khi = law.stiffness + dk;
+            }
+            let _ = round;
+        }
+        let (_, law, solution) = best?;
+        Some(StructuredResult {
+            law,
+            solution,
+            evaluations: evals,
+        })
+    }
+}
+
+/// Check that a Hermitian matrix is positive semi-definite and clip round-off negatives.
+fn clip_psd(g: &DMatrix<Complex64>, w: f64) -> Result<DMatrix<Complex64>, FreqError> {
+    let m = g.nrows();
+    if m == 1 {
+        let v = g[(0, 0)].re;
+        let scale = v.abs().max(f64::MIN_POSITIVE);
+        if v < -1e-8 * scale && v < 0.0 {
+            return Err(indefinite(w, v, 0.0));
+        }
+        return Ok(DMatrix::from_element(1, 1, Complex64::from(v.max(0.0))));
+    }
+    // Real 2m × 2m embedding [[Gr, −Gi],[Gi, Gr]] (same eigenvalues, doubled).
+    let emb = DMatrix::from_fn(2 * m, 2 * m, |i, j| {
+        let (a, b) = (i % m, j % m);
+        let z = g[(a, b)];
+        match (i < m, j < m) {
+            (true, true) | (false, false) => z.re,
+            (true, false) => -z.im,
+            (false, true) => z.im,
+        }
+    });
+    let emb = (&emb + emb.transpose()) * 0.5;
+    let eig = emb.symmetric_eigen();
+    let lmax = eig.eigenvalues.iter().fold(0.0f64, |a, &b| a.max(b));
+    let lmin = eig.eigenvalues.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+    if lmin < -1e-8 * lmax.max(f64::MIN_POSITIVE) && lmin < 0.0 {
+        return Err(indefinite(w, lmin, lmax));
+    }
+    if lmin >= 0.0 {
+        return Ok(g.clone());
+    }
+    let clipped = eig.eigenvalues.map(|v| v.max(0.0));
+    let r = &eig.eigenvectors * DMatrix::from_diagonal(&clipped) * eig.eigenvectors.transpose();
+    Ok(DMatrix::from_fn(m, m, |i, j| {
+        Complex64::new(r[(i, j)], r[(m + i, j)])
+    }))
+}
+
+fn indefinite(w: f64, lmin: f64, lmax: f64) -> FreqError {
+    FreqError::Invalid(format!(
+        "the damping seen by the PTOs is indefinite at omega = {w} rad/s (eigenvalues {lmin:e} \
+         to {lmax:e}): mean power is not concave there; check the radiation damping data"
+    ))
+}
+
+fn phase_table(t: &[f64], w0: f64, nh: usize) -> Vec<Complex64> {
+    let mut v = Vec::with_capacity(t.len() * nh);
+    for &t in t {
+        for k in 1..=nh {
+            v.push(Complex64::from_polar(1.0, k as f64 * w0 * t));
+        }
+    }
+    v
+}
+
+fn abs_max(v: &[Vec<f64>]) -> Vec<f64> {
+    v.iter()
+        .map(|s| s.iter().fold(0.0f64, |a, x| a.max(x.abs())))
+        .collect()
+}
+
+fn fine_times(w0: f64, n: usize) -> Vec<f64> {
+    let t = std::f64::consts::TAU / w0;
+    (0..n).map(|j| t * j as f64 / n as f64).collect()
+}
+
+fn dense_to_csc_upper(p: &DMatrix<f64>) -> CscMatrix<f64> {
+    let n = p.ncols();
+    let mut colptr = vec![0usize];
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    for j in 0..n {
+        for i in 0..=j {
+            let v = 0.5 * (p[(i, j)] + p[(j, i)]);
+            if v != 0.0 {
+                rowval.push(i);
+                nzval.push(v);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(n, n, colptr, rowval, nzval)
+}
+
+fn rows_to_csc(rows: &[Vec<f64>], n: usize) -> CscMatrix<f64> {
+    let mut colptr = vec![0usize];
+    let mut rowval = Vec::new();
+    let mut nzval = Vec::new();
+    for j in 0..n {
+        for (i, r) in rows.iter().enumerate() {
+            if r[j] != 0.0 {
+                rowval.push(i);
+                nzval.push(r[j]);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    CscMatrix::new(rows.len(), n, colptr, rowval, nzval)
+}

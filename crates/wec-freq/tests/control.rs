@@ -1,0 +1,311 @@
+//! Pseudo-spectral optimal control (issue 16): the unconstrained optimum against the chapter's
+//! reactive control (Ex. 3.1, (3.34)–(3.37)), a 1 m stroke limit against a brute-force search
+//! over linear (PI) controllers and the single-harmonic bound, losses against the closed form,
+//! an irregular sea against the per-component optimum (3.63), infeasible limits.
+
+use num_complex::Complex64;
+use wec_freq::control::{ControlOptions, ControlProblem, DriveTrain, LinearLaw, Objective, PtoLimits};
+use wec_freq::{Device, FreqError};
+use wec_hydro::{Hemisphere, Hydrodynamics};
+use wec_waves::components::{discretise, Discretisation, WaveComponents};
+use wec_waves::spectrum::PiersonMoskowitz;
+
+const G: f64 = 9.81;
+const RHO: f64 = 1025.0;
+
+fn setup() -> (Hemisphere, f64) {
+    (Hemisphere::new(5.0, RHO, G).unwrap(), std::f64::consts::TAU / 9.0)
+}
+
+fn problem(h: &Hemisphere, sea: &WaveComponents, limits: PtoLimits) -> ControlProblem {
+    let dev = Device::single(h, 0.0, 0.0);
+    ControlProblem::new(
+        &dev,
+        sea,
+        &ControlOptions {
+            limits,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+}
+
+/// Ex. 3.1: a = 5 m, T = 9 s, A = 1 m. Unconstrained, the optimum is the reactive control:
+/// P = P_max = |F_e|²/(8B) ≈ 711 kW at |X| ≈ 7.13 m, with nothing on the higher harmonics.
+#[test]
+fn unconstrained_optimum_is_the_reactive_control_of_exercise_3_1() {
+    let (h, w) = setup();
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let pr = problem(&h, &sea, PtoLimits::default());
+    assert_eq!(pr.harmonics(), 10);
+    let s = pr.solve().unwrap();
+    let dev = Device::single(&h, 0.0, 0.0);
+    let pmax = dev.power_max(w, 1.0).unwrap().unwrap();
+    let (c, k) = dev.optimal_reactive(w, 0).unwrap();
+    let reactive = Device::single(&h, c, k).respond(w, 1.0).unwrap();
+    eprintln!(
+        "P = {:.6e} W (P_max {pmax:.6e}), |X| = {:.6} m (reactive {:.6}), {} iterations, {:.2e} s",
+        s.power_mechanical,
+        s.stroke_max[0],
+        reactive.displacement[0].norm(),
+        s.iterations,
+        s.solve_time_s
+    );
+    assert!((s.power_mechanical / pmax - 1.0).abs() < 1e-7, "{}", s.power_mechanical);
+    assert!((pmax / 1e3 - 711.0).abs() < 1.0, "P_max = {pmax}");
+    let x1 = s.stroke[0][0];
+    assert!((x1 - reactive.displacement[0]).norm() < 1e-5 * x1.norm());
+    assert!((x1.norm() - 7.13).abs() < 0.01);
+    // The force of the reactive law, −(K + iωC) X, on the first harmonic; none on the others.
+    let f_react = -Complex64::new(k, w * c) * reactive.displacement[0];
+    assert!((s.force[0][0] - f_react).norm() < 1e-5 * f_react.norm());
+    for f in &s.force[1..] {
+        assert!(f[0].norm() < 1e-5 * f_react.norm(), "{}", f[0]);
+    }
+    assert!(!s.active.force && !s.active.stroke && !s.active.velocity);
+    assert!((pr.unconstrained_power() / pmax - 1.0).abs() < 1e-12);
+}
+
+/// A 1 m stroke limit in the same wave: the limit is active, the power is below P_max, at
+/// least the single-harmonic bound `½|F_e|ωS − ½Bω²S²` (velocity in phase with the
+/// excitation at amplitude ωS), and at least the best of a brute-force grid of feasible
+/// linear controllers `u = −Cẏ − Ky`.
+#[test]
+fn stroke_limit_is_active_and_beats_brute_force_linear_controllers() {
+    let (h, w) = setup();
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let stroke = 1.0;
+    let pr = problem(
+        &h,
+        &sea,
+        PtoLimits {
+            max_stroke: Some(stroke),
+            ..Default::default()
+        },
+    );
+    let s = pr.solve().unwrap();
+    let fe = h.excitation(w, 0.0)[0].norm();
+    let b = h.radiation_damping(w)[(0, 0)];
+    let v = w * stroke;
+    let p1 = 0.5 * fe * v - 0.5 * b * v * v;
+    let pmax = fe * fe / (8.0 * b);
+    assert!(s.active.stroke);
+    // Enforced at the collocation points; between them the overshoot is tiny.
+    assert!(s.stroke_max[0] <= stroke * (1.0 + 1e-3), "{}", s.stroke_max[0]);
+    assert!(s.power_mechanical < pmax);
+    assert!(s.power_mechanical >= p1 * (1.0 - 1e-6), "{} < {p1}", s.power_mechanical);
+    // Brute force: C on a log grid, K on a linear grid around the reactive optimum.
+    let mut best = 0.0f64;
+    let (c_opt, k_opt) = Device::single(&h, 0.0, 0.0).optimal_reactive(w, 0).unwrap();
+    for i in 0..=60 {
+        let c = c_opt * 10f64.powf(-1.0 + 4.0 * i as f64 / 60.0);
+        for j in 0..=60 {
+            let k = k_opt * (-2.0 + 4.0 * j as f64 / 60.0);
+            let r = pr
+                .linear_law(LinearLaw {
+                    damping: c,
+                    stiffness: k,
+                })
+                .unwrap();
+            if r.stroke_max[0] <= stroke {
+                best = best.max(r.power_mechanical);
+            }
+        }
+    }
+    let pi = pr.best_pi().unwrap();
+    let d = pr.best_damping().unwrap();
+    eprintln!(
+        "stroke 1 m: optimal {:.6e} W ({} it, {:.2e} s), single-harmonic bound {p1:.6e}, brute \
+         force {best:.6e}, best PI {:.6e} (C {:.4e}, K {:.4e}), damping only {:.6e}, P_max {pmax:.4e}",
+        s.power_mechanical,
+        s.iterations,
+        s.solve_time_s,
+        pi.solution.power_mechanical,
+        pi.law.damping,
+        pi.law.stiffness,
+        d.solution.power_mechanical
+    );
+    assert!(s.power_mechanical >= best * (1.0 - 1e-7));
+    assert!(s.power_mechanical >= pi.solution.power_mechanical * (1.0 - 1e-7));
+    assert!(pi.solution.power_mechanical >= best * (1.0 - 1e-6));
+    assert!(pi.solution.power_mechanical >= d.solution.power_mechanical * (1.0 - 1e-9));
+}
+
+/// A force limit: the optimum respects it and is active; force-limited power is at least that
+/// of the best feasible PI law (single harmonic) and below the unconstrained optimum.
+#[test]
+fn force_limit_is_active() {
+    let (h, w) = setup();
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let fmax = 2.0e5;
+    let pr = problem(
+        &h,
+        &sea,
+        PtoLimits {
+            max_force: Some(fmax),
+            ..Default::default()
+        },
+    );
+    let s = pr.solve().unwrap();
+    let pi = pr.best_pi().unwrap();
+    eprintln!("force_max/fmax = {}", s.force_max[0] / fmax);
+    assert!(s.active.force && !s.active.stroke);
+    assert!(s.force_max[0] <= fmax * (1.0 + 1e-3));
+    assert!(s.power_mechanical < pr.unconstrained_power());
+    assert!(s.power_mechanical >= pi.solution.power_mechanical * (1.0 - 1e-7));
+    eprintln!(
+        "force {fmax:e} N: optimal {:.6e} W, best PI {:.6e}",
+        s.power_mechanical, pi.solution.power_mechanical
+    );
+}
+
+/// Winding losses: unconstrained, each harmonic's electrical optimum is `|c|²/(8(g + α))` with
+/// `g = ω²B/|Z|²`, `c = iω F_e / Z`, `α = R/(N k_t)²` (module docs) — computed here from the
+/// hemisphere's coefficients, independently of the problem's matrices.
+#[test]
+fn electrical_optimum_with_winding_loss_matches_closed_form() {
+    let (h, w) = setup();
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let dt = DriveTrain {
+        gear_ratio: 12.0,
+        torque_constant: 6.0,
+        winding_resistance: 0.5,
+        inertia: 0.0,
+        friction: 0.0,
+    };
+    let alpha = dt.loss_coefficient();
+    let dev = Device::single(&h, 0.0, 0.0);
+    let pr = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            drive_train: Some(dt),
+            objective: Objective::Electrical,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let s = pr.solve().unwrap();
+    let m = Hydrodynamics::mass(&h)[(0, 0)] + h.added_mass(w)[(0, 0)];
+    let b = h.radiation_damping(w)[(0, 0)];
+    let z = Complex64::new(h.hydrostatic_stiffness()[(0, 0)] - w * w * m, w * b);
+    let g = w * w * b / z.norm_sqr();
+    let c = Complex64::new(0.0, w) * h.excitation(w, 0.0)[0] / z;
+    let pe = c.norm_sqr() / (8.0 * (g + alpha));
+    eprintln!(
+        "alpha = {alpha:e}: P_e = {:.6e} (closed form {pe:.6e}), P_mech = {:.6e}",
+        s.power_electrical, s.power_mechanical
+    );
+    assert!((s.power_electrical / pe - 1.0).abs() < 1e-6);
+    assert!(s.power_electrical < s.power_mechanical);
+    assert_eq!(s.objective_w, s.power_electrical);
+}
+
+/// An irregular sea on harmonics of Δω: unconstrained, the harmonics decouple and the optimum
+/// is the sum of the per-component optima `|F_e,i|²/(8B_i)` (3.37, 3.63).
+#[test]
+fn irregular_unconstrained_is_sum_of_component_optima() {
+    let (h, _) = setup();
+    let dw = 0.02;
+    let d = Discretisation::new(dw, dw, 100).unwrap();
+    let sp = PiersonMoskowitz::new(2.0, 8.0).unwrap();
+    let sea = discretise(&sp, &d, 7);
+    let pr = problem(&h, &sea, PtoLimits::default());
+    let s = pr.solve().unwrap();
+    let dev = Device::single(&h, 0.0, 0.0);
+    let sum: f64 = sea
+        .omega
+        .iter()
+        .zip(&sea.amplitude)
+        .map(|(&w, &a)| dev.power_max(w, a).unwrap().unwrap())
+        .sum();
+    eprintln!(
+        "irregular: {} harmonics, P = {:.6e} W, Σ P_max,i = {sum:.6e}, {} it, {:.2e} s",
+        pr.harmonics(),
+        s.power_mechanical,
+        s.iterations,
+        s.solve_time_s
+    );
+    assert!((s.power_mechanical / sum - 1.0).abs() < 1e-6);
+    // With a stroke limit of a third of the unconstrained peak: active, and below.
+    let lim = s.stroke_max[0] / 3.0;
+    let pr2 = problem(
+        &h,
+        &sea,
+        PtoLimits {
+            max_stroke: Some(lim),
+            ..Default::default()
+        },
+    );
+    let s2 = pr2.solve().unwrap();
+    eprintln!("irregular stroke_max/lim = {}, P = {:.6e}", s2.stroke_max[0] / lim, s2.power_mechanical);
+    assert!(s2.active.stroke);
+    assert!(s2.power_mechanical < s.power_mechanical);
+    assert!(s2.stroke_max[0] <= lim * 1.01);
+}
+
+/// A component between harmonics is refused with a message naming it.
+#[test]
+fn non_periodic_sea_is_refused() {
+    let (h, _) = setup();
+    let sea = WaveComponents::new(
+        vec![0.5, 0.75],
+        vec![0.5, 0.5],
+        vec![0.0, 0.0],
+        vec![0.3, 0.3],
+        0.0,
+    )
+    .unwrap();
+    let dev = Device::single(&h, 0.0, 0.0);
+    let err = ControlProblem::new(&dev, &sea, &ControlOptions::default())
+        .err()
+        .unwrap();
+    assert!(err.to_string().contains("not a multiple"), "{err}");
+}
+
+/// Infeasible limits: a stroke limit far below the free motion with a force limit too small to
+/// hold the body; the error names both limits. Each alone is feasible (zero force; holding
+/// the body still).
+#[test]
+fn infeasible_limits_name_the_constraints() {
+    let (h, w) = setup();
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let both = PtoLimits {
+        max_force: Some(1.0e3),
+        max_stroke: Some(0.05),
+        ..Default::default()
+    };
+    let err = problem(&h, &sea, both).solve().unwrap_err();
+    let msg = err.to_string();
+    eprintln!("{msg}");
+    assert!(matches!(err, FreqError::Infeasible { .. }));
+    assert!(msg.contains("max_force = 1000") && msg.contains("max_stroke = 0.05"), "{msg}");
+    for lim in [
+        PtoLimits {
+            max_force: Some(1.0e3),
+            ..Default::default()
+        },
+        PtoLimits {
+            max_stroke: Some(0.05),
+            ..Default::default()
+        },
+    ] {
+        assert!(problem(&h, &sea, lim).solve().is_ok());
+    }
+    // A bad limit value names the field.
+    let dev = Device::single(&h, 0.0, 0.0);
+    let bad = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            limits: PtoLimits {
+                max_velocity: Some(-1.0),
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    )
+    .err()
+    .unwrap();
+    assert!(bad.to_string().contains("max_velocity"), "{bad}");
+}
