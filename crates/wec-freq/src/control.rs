@@ -51,8 +51,7 @@ use std::time::Instant;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
-    SupportedConeT,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
 };
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -331,7 +330,10 @@ impl ControlProblem {
     ) -> Result<Self, FreqError> {
         device.validate()?;
         options.limits.validate()?;
-        let dt = options.drive_train.clone().unwrap_or_else(DriveTrain::ideal);
+        let dt = options
+            .drive_train
+            .clone()
+            .unwrap_or_else(DriveTrain::ideal);
         dt.validate()?;
         sea.validate()
             .map_err(|e| FreqError::Invalid(format!("sea state: {e}")))?;
@@ -504,6 +506,13 @@ impl ControlProblem {
         self.e.ncols()
     }
 
+    /// The PTO directions `e_p` (columns of E), each of length n.
+    pub fn pto_directions(&self) -> Vec<Vec<f64>> {
+        (0..self.e.ncols())
+            .map(|j| self.e.column(j).iter().copied().collect())
+            .collect()
+    }
+
     /// The unconstrained optimum of the objective in closed form, harmonic by harmonic:
     /// `Σ_k ⅛ c_kᴴ (G_k + αI)⁻¹ c_k`, `c_k = iω_k Y_oc,k`; for one DOF without losses
     /// `Σ_k |F_e,k|²/(8B)` (3.37) [W].
@@ -512,7 +521,8 @@ impl ControlProblem {
         let mut p = 0.0;
         for k in 0..self.harmonics() {
             let c = self.y_oc[k].map(|y| y * Complex64::new(0.0, self.omega[k]));
-            let gk = &self.g[k] + DMatrix::<Complex64>::identity(m, m) * Complex64::from(self.alpha);
+            let gk =
+                &self.g[k] + DMatrix::<Complex64>::identity(m, m) * Complex64::from(self.alpha);
             // min ½(Uᴴ G U + Re(Uᴴ c)) → G U = −c/2, value −⅛ cᴴ G⁻¹ c.
             if let Some(u) = gk.lu().solve(&c) {
                 let s: Complex64 = c.iter().zip(u.iter()).map(|(a, b)| a.conj() * b).sum();
@@ -862,9 +872,7 @@ impl ControlProblem {
         let force: Vec<DVector<Complex64>> = (0..nh)
             .map(|k| {
                 let o = 2 * m * k;
-                DVector::from_fn(m, |p, _| {
-                    Complex64::new(x[o + p], x[o + m + p]) * fscale
-                })
+                DVector::from_fn(m, |p, _| Complex64::new(x[o + p], x[o + m + p]) * fscale)
             })
             .collect();
         let mut sol = self.evaluate(&force);

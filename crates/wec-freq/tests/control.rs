@@ -4,7 +4,9 @@
 //! an irregular sea against the per-component optimum (3.63), infeasible limits.
 
 use num_complex::Complex64;
-use wec_freq::control::{ControlOptions, ControlProblem, DriveTrain, LinearLaw, Objective, PtoLimits};
+use wec_freq::control::{
+    ControlOptions, ControlProblem, DriveTrain, LinearLaw, Objective, PtoLimits,
+};
 use wec_freq::{Device, FreqError};
 use wec_hydro::{Hemisphere, Hydrodynamics};
 use wec_waves::components::{discretise, Discretisation, WaveComponents};
@@ -14,7 +16,10 @@ const G: f64 = 9.81;
 const RHO: f64 = 1025.0;
 
 fn setup() -> (Hemisphere, f64) {
-    (Hemisphere::new(5.0, RHO, G).unwrap(), std::f64::consts::TAU / 9.0)
+    (
+        Hemisphere::new(5.0, RHO, G).unwrap(),
+        std::f64::consts::TAU / 9.0,
+    )
 }
 
 fn problem(h: &Hemisphere, sea: &WaveComponents, limits: PtoLimits) -> ControlProblem {
@@ -51,7 +56,11 @@ fn unconstrained_optimum_is_the_reactive_control_of_exercise_3_1() {
         s.iterations,
         s.solve_time_s
     );
-    assert!((s.power_mechanical / pmax - 1.0).abs() < 1e-7, "{}", s.power_mechanical);
+    assert!(
+        (s.power_mechanical / pmax - 1.0).abs() < 1e-7,
+        "{}",
+        s.power_mechanical
+    );
     assert!((pmax / 1e3 - 711.0).abs() < 1.0, "P_max = {pmax}");
     let x1 = s.stroke[0][0];
     assert!((x1 - reactive.displacement[0]).norm() < 1e-5 * x1.norm());
@@ -91,9 +100,17 @@ fn stroke_limit_is_active_and_beats_brute_force_linear_controllers() {
     let pmax = fe * fe / (8.0 * b);
     assert!(s.active.stroke);
     // Enforced at the collocation points; between them the overshoot is tiny.
-    assert!(s.stroke_max[0] <= stroke * (1.0 + 1e-3), "{}", s.stroke_max[0]);
+    assert!(
+        s.stroke_max[0] <= stroke * (1.0 + 1e-3),
+        "{}",
+        s.stroke_max[0]
+    );
     assert!(s.power_mechanical < pmax);
-    assert!(s.power_mechanical >= p1 * (1.0 - 1e-6), "{} < {p1}", s.power_mechanical);
+    assert!(
+        s.power_mechanical >= p1 * (1.0 - 1e-6),
+        "{} < {p1}",
+        s.power_mechanical
+    );
     // Brute force: C on a log grid, K on a linear grid around the reactive optimum.
     let mut best = 0.0f64;
     let (c_opt, k_opt) = Device::single(&h, 0.0, 0.0).optimal_reactive(w, 0).unwrap();
@@ -238,7 +255,11 @@ fn irregular_unconstrained_is_sum_of_component_optima() {
         },
     );
     let s2 = pr2.solve().unwrap();
-    eprintln!("irregular stroke_max/lim = {}, P = {:.6e}", s2.stroke_max[0] / lim, s2.power_mechanical);
+    eprintln!(
+        "irregular stroke_max/lim = {}, P = {:.6e}",
+        s2.stroke_max[0] / lim,
+        s2.power_mechanical
+    );
     assert!(s2.active.stroke);
     assert!(s2.power_mechanical < s.power_mechanical);
     assert!(s2.stroke_max[0] <= lim * 1.01);
@@ -279,7 +300,10 @@ fn infeasible_limits_name_the_constraints() {
     let msg = err.to_string();
     eprintln!("{msg}");
     assert!(matches!(err, FreqError::Infeasible { .. }));
-    assert!(msg.contains("max_force = 1000") && msg.contains("max_stroke = 0.05"), "{msg}");
+    assert!(
+        msg.contains("max_force = 1000") && msg.contains("max_stroke = 0.05"),
+        "{msg}"
+    );
     for lim in [
         PtoLimits {
             max_force: Some(1.0e3),

@@ -12,7 +12,7 @@
 //! * [`memory`] — memory functions (3.51), reconstruction of A and B (3.48–3.49);
 //! * [`state_space`] — vector-fitted state-space radiation;
 //! * [`excitation`] — wave input and excitation synthesis (3.62);
-//! * [`pto`] — the [`Pto`] trait, [`LinearPto`], [`CoulombPto`];
+//! * [`pto`] — the [`Pto`] trait, [`LinearPto`], [`CoulombPto`], [`PrescribedForcePto`];
 //! * [`drag`] — quadratic viscous drag as a force element (MODEL.md §9);
 //! * [`elements`] — force saturation, end stops, declutching (MODEL.md §10);
 //! * [`compose`] — [`PtoSet`]: several PTOs / force elements with their own powers;
@@ -46,6 +46,6 @@ pub use error::{TimeError, Warning, WarningKind};
 pub use excitation::WaveInput;
 pub use memory::{MemoryFunctions, MemoryOptions};
 pub use output::{Event, EventKind, SimulationResult, Summary, TimeSeries};
-pub use pto::{CoulombElement, CoulombPto, LinearPto, NoPto, Pto};
+pub use pto::{CoulombElement, CoulombPto, LinearPto, NoPto, PrescribedForcePto, Pto};
 pub use solver::{Averaging, RadiationMethod, Simulation, SimulationConfig};
 pub use state_space::{FitOptions, StateSpaceRadiation};

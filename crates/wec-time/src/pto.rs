@@ -348,6 +348,128 @@ impl Pto for CoulombPto {
     }
 }
 
+/// A PTO that plays a prescribed periodic force, independent of the motion (open loop): on
+/// channel `c` along direction `d_c` (length n), `f_c(t) = r(t) Σ_k Re(F_{c,k} e^{iω_k t})`
+/// with the optional ramp `r(t) = ½(1 − cos(πt/T_r))` for `t < T_r` (the excitation's ramp,
+/// [`crate::SimulationConfig::ramp`]), 1 after. The force on the DOFs is `Σ_c d_c f_c(t)`.
+/// Used to replay the force of a frequency-domain optimal control (wec-freq's `control`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PrescribedForcePto {
+    /// Number of DOFs n.
+    pub n: usize,
+    /// Direction of each channel (length n each).
+    pub directions: Vec<Vec<f64>>,
+    /// Angular frequencies ω_k [rad/s].
+    pub omega: Vec<f64>,
+    /// Complex amplitudes `F_{c,k}` [N or N·m]: `[channel][harmonic]`.
+    pub amplitudes: Vec<Vec<num_complex::Complex64>>,
+    /// Ramp duration T_r [s]; `None`: none.
+    pub ramp: Option<f64>,
+}
+
+impl PrescribedForcePto {
+    /// Validated construction: every direction of length `n` and finite, amplitudes of the
+    /// length of `omega`, frequencies finite and ≥ 0, ramp > 0.
+    pub fn new(
+        n: usize,
+        directions: Vec<Vec<f64>>,
+        omega: Vec<f64>,
+        amplitudes: Vec<Vec<num_complex::Complex64>>,
+        ramp: Option<f64>,
+    ) -> Result<Self, TimeError> {
+        if directions.len() != amplitudes.len() {
+            return Err(TimeError::Invalid(format!(
+                "{} force directions for {} force channels",
+                directions.len(),
+                amplitudes.len()
+            )));
+        }
+        for d in &directions {
+            if d.len() != n || d.iter().any(|x| !x.is_finite()) {
+                return Err(TimeError::Invalid(format!(
+                    "a prescribed-force direction must have {n} finite entries"
+                )));
+            }
+        }
+        for a in &amplitudes {
+            if a.len() != omega.len() || a.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+                return Err(TimeError::Invalid(format!(
+                    "prescribed-force amplitudes must be {} finite complex numbers",
+                    omega.len()
+                )));
+            }
+        }
+        if let Some(w) = omega.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+            return Err(TimeError::out_of_range(
+                "omega",
+                w,
+                "a finite number ≥ 0 rad/s",
+            ));
+        }
+        if let Some(r) = ramp {
+            crate::error::positive("ramp", r)?;
+        }
+        Ok(PrescribedForcePto {
+            n,
+            directions,
+            omega,
+            amplitudes,
+            ramp,
+        })
+    }
+
+    /// The force of an optimal control (wec-freq's `control::ControlSolution`, one channel per
+    /// PTO along `directions`, e.g. `ControlProblem::pto_directions`).
+    pub fn from_control(
+        solution: &wec_freq::control::ControlSolution,
+        directions: Vec<Vec<f64>>,
+        ramp: Option<f64>,
+    ) -> Result<Self, TimeError> {
+        let n = directions.first().map_or(0, |d| d.len());
+        let m = directions.len();
+        let amplitudes = (0..m)
+            .map(|p| solution.force.iter().map(|f| f[p]).collect())
+            .collect();
+        Self::new(n, directions, solution.omega.clone(), amplitudes, ramp)
+    }
+
+    /// The force of channel `c` at time `t` [s] (ramp included).
+    pub fn channel_force(&self, c: usize, t: f64) -> f64 {
+        let f: f64 = self
+            .omega
+            .iter()
+            .zip(&self.amplitudes[c])
+            .map(|(&w, a)| a.re * (w * t).cos() - a.im * (w * t).sin())
+            .sum();
+        match self.ramp {
+            Some(tr) if t < tr => f * 0.5 * (1.0 - (std::f64::consts::PI * t / tr).cos()),
+            _ => f,
+        }
+    }
+}
+
+impl Pto for PrescribedForcePto {
+    fn n_dofs(&self) -> usize {
+        self.n
+    }
+    fn describe(&self) -> String {
+        format!(
+            "prescribed periodic force ({} channels, {} harmonics)",
+            self.directions.len(),
+            self.omega.len()
+        )
+    }
+    fn smooth_force(&self, t: f64, _x: &[f64], _v: &[f64], _z: &[f64], force: &mut [f64]) {
+        force.iter_mut().for_each(|f| *f = 0.0);
+        for (c, d) in self.directions.iter().enumerate() {
+            let fc = self.channel_force(c, t);
+            for (f, di) in force.iter_mut().zip(d) {
+                *f += di * fc;
+            }
+        }
+    }
+}
+
 /// No PTO (free-floating body): zero force.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NoPto {
