@@ -47,6 +47,9 @@
 //! Not modelled here: a mean (zero-frequency) force or offset, instantaneous-power limits
 //! (bilinear, non-convex) and non-linear hydrodynamics.
 
+// Dense small-matrix loops read best with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
 use std::time::Instant;
 
 use clarabel::algebra::CscMatrix;
@@ -353,7 +356,7 @@ impl ControlProblem {
             None if sea.len() == 1 => sea.omega[0],
             None => {
                 let d = sea.delta_omega[0];
-                if !(d > 0.0) {
+                if d.is_nan() || d <= 0.0 {
                     return Err(FreqError::Invalid(
                         "give the fundamental: the components have no spacing".into(),
                     ));

@@ -18,6 +18,8 @@
 //! — for one heaving body exactly (3.34–3.35) — and, with K fixed,
 //! `C = |Z_s + K| / ω`, the `C_opt` of MODEL.md §2.
 
+#![warn(missing_docs)]
+
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use thiserror::Error;
