@@ -908,14 +908,16 @@ impl ControlProblem {
     }
 
     /// The best damping-only law (`K = 0`) that respects the limits (judged on the fine
-    /// grid), by a scan of `ln C` over 10⁻⁴…10⁴ × the single-harmonic optimum followed by
-    /// golden-section refinement. `None` if no damping is feasible.
+    /// grid), by a scan of 201 values of `ln C` over 10⁻⁴…10⁴ × `|Z_s|/ω` of the dominant
+    /// harmonic, then 7 rescans each zoomed 50× around the best feasible value. A grid
+    /// search, not a proof of optimality; `None` if no damping is feasible.
     pub fn best_damping(&self) -> Option<StructuredResult> {
         self.structured_search(false)
     }
 
-    /// The best PI law (damping and stiffness) that respects the limits: a 2-D scan of
-    /// `(ln C, K)` and two zoomed rescans around the best feasible point.
+    /// The best PI law (damping and stiffness) that respects the limits: a 41 × 41 scan of
+    /// `(ln C, K)` (K within ±3 × max(|Re Z_s|, |Z_s|)), then 7 rescans each zoomed 10×
+    /// around the best feasible point. `None` if no law is feasible.
     pub fn best_pi(&self) -> Option<StructuredResult> {
         self.structured_search(true)
     }
@@ -945,11 +947,11 @@ impl ControlProblem {
             }
         };
         let (lc_lo, lc_hi) = ((c0 * 1e-4).ln(), (c0 * 1e4).ln());
-        let nc = if with_k { 81 } else { 801 };
-        let nk = if with_k { 81 } else { 1 };
+        let nc = if with_k { 41 } else { 201 };
+        let nk = if with_k { 41 } else { 1 };
         let (mut klo, mut khi) = (-3.0 * k0, 3.0 * k0);
         let (mut clo, mut chi) = (lc_lo, lc_hi);
-        for round in 0..6 {
+        for round in 0..8 {
             for i in 0..nc {
                 let lc = clo + (chi - clo) * i as f64 / (nc - 1) as f64;
                 for j in 0..nk {
