@@ -22,8 +22,11 @@
 //! is positive semi-definite whenever `B_t` is: maximising mean power is a **convex** QP. For
 //! one DOF `G = ω²B/|Z₀|² > 0`, and the unconstrained optimum `U = −iωY_oc/(2G)` gives
 //! `P̄ = |F_e|²/(8B)` — the reactive-control result (3.34)–(3.37). Tabulated BEM damping may be
-//! slightly indefinite; each `G_k` is checked: eigenvalues below `−10⁻⁸ ×` its largest are an
-//! error naming the frequency, smaller negative ones (round-off) are clipped to zero.
+//! slightly indefinite (a mesh too coarse for the highest harmonics, irregular frequencies);
+//! each `G_k` is checked: negative eigenvalues down to `−10⁻²` of the largest eigenvalue over
+//! all harmonics are clipped to zero with a warning naming the frequency
+//! ([`ControlProblem::warnings`]; WecOptTool likewise raises B to a minimum), larger ones are
+//! an error naming the frequency.
 //!
 //! The limits `|u_p(t_j)| ≤ F`, `|y_p(t_j)| ≤ S`, `|ẏ_p(t_j)| ≤ V` are imposed at `N_c`
 //! equally spaced collocation points `t_j = jT/N_c` (default `N_c = 4K`); each is a pair of
@@ -321,6 +324,7 @@ pub struct ControlProblem {
     fine_phase: Vec<Complex64>,
     fine_t: Vec<f64>,
     refine: bool,
+    warnings: Vec<String>,
 }
 
 impl ControlProblem {
@@ -447,14 +451,15 @@ impl ControlProblem {
                 return Err(FreqError::Singular(w));
             }
             let gk = (&hk - hk.adjoint()) * Complex64::new(0.0, 0.5 * w);
-            let gk = clip_psd(&gk, w)?;
             omega.push(w);
             z0.push(z);
             h.push(hk);
             y_oc.push(yk);
             g.push(gk);
         }
+        let (g, warnings) = clip_psd_all(g, &omega)?;
         Ok(ControlProblem {
+            warnings,
             omega,
             z0,
             e,
@@ -492,6 +497,11 @@ impl ControlProblem {
                     .collect()
             })
             .collect()
+    }
+
+    /// Warnings of the set-up (e.g. negative BEM damping clipped at a harmonic).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// Number of harmonics K.
@@ -990,49 +1000,58 @@ impl ControlProblem {
     }
 }
 
-/// Check that a Hermitian matrix is positive semi-definite and clip round-off negatives.
-fn clip_psd(g: &DMatrix<Complex64>, w: f64) -> Result<DMatrix<Complex64>, FreqError> {
+/// Eigen-decomposition of a Hermitian m × m matrix through its real 2m × 2m embedding
+/// `[[Gr, −Gi], [Gi, Gr]]` (same eigenvalues, each twice).
+fn hermitian_eigen(g: &DMatrix<Complex64>) -> nalgebra::SymmetricEigen<f64, nalgebra::Dyn> {
     let m = g.nrows();
-    if m == 1 {
-        let v = g[(0, 0)].re;
-        let scale = v.abs().max(f64::MIN_POSITIVE);
-        if v < -1e-8 * scale && v < 0.0 {
-            return Err(indefinite(w, v, 0.0));
-        }
-        return Ok(DMatrix::from_element(1, 1, Complex64::from(v.max(0.0))));
-    }
-    // Real 2m × 2m embedding [[Gr, −Gi],[Gi, Gr]] (same eigenvalues, doubled).
     let emb = DMatrix::from_fn(2 * m, 2 * m, |i, j| {
-        let (a, b) = (i % m, j % m);
-        let z = g[(a, b)];
+        let z = g[(i % m, j % m)];
         match (i < m, j < m) {
             (true, true) | (false, false) => z.re,
             (true, false) => -z.im,
             (false, true) => z.im,
         }
     });
-    let emb = (&emb + emb.transpose()) * 0.5;
-    let eig = emb.symmetric_eigen();
-    let lmax = eig.eigenvalues.iter().fold(0.0f64, |a, &b| a.max(b));
-    let lmin = eig.eigenvalues.iter().fold(f64::INFINITY, |a, &b| a.min(b));
-    if lmin < -1e-8 * lmax.max(f64::MIN_POSITIVE) && lmin < 0.0 {
-        return Err(indefinite(w, lmin, lmax));
-    }
-    if lmin >= 0.0 {
-        return Ok(g.clone());
-    }
-    let clipped = eig.eigenvalues.map(|v| v.max(0.0));
-    let r = &eig.eigenvectors * DMatrix::from_diagonal(&clipped) * eig.eigenvectors.transpose();
-    Ok(DMatrix::from_fn(m, m, |i, j| {
-        Complex64::new(r[(i, j)], r[(m + i, j)])
-    }))
+    ((&emb + emb.transpose()) * 0.5).symmetric_eigen()
 }
 
-fn indefinite(w: f64, lmin: f64, lmax: f64) -> FreqError {
-    FreqError::Invalid(format!(
-        "the damping seen by the PTOs is indefinite at omega = {w} rad/s (eigenvalues {lmin:e} \
-         to {lmax:e}): mean power is not concave there; check the radiation damping data"
-    ))
+/// Make every `G_k` positive semi-definite (module docs): negative eigenvalues down to
+/// `−10⁻² max_k λ_max(G_k)` are clipped to zero with a warning naming the frequency; larger
+/// ones are an error (the damping data are not physical).
+fn clip_psd_all(
+    g: Vec<DMatrix<Complex64>>,
+    omega: &[f64],
+) -> Result<(Vec<DMatrix<Complex64>>, Vec<String>), FreqError> {
+    let eig: Vec<_> = g.iter().map(hermitian_eigen).collect();
+    let gmax = eig
+        .iter()
+        .flat_map(|e| e.eigenvalues.iter().copied())
+        .fold(0.0f64, f64::max);
+    let mut warnings = Vec::new();
+    let mut out = Vec::with_capacity(g.len());
+    for ((gk, e), &w) in g.into_iter().zip(eig).zip(omega) {
+        let lmin = e.eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
+        if lmin >= 0.0 {
+            out.push(gk);
+            continue;
+        }
+        if lmin < -1e-2 * gmax || gmax <= 0.0 {
+            return Err(FreqError::Invalid(format!(
+                "the damping seen by the PTOs is indefinite at omega = {w} rad/s (eigenvalue                  {lmin:e}, largest over the harmonics {gmax:e}): mean power is not concave;                  check the radiation damping data"
+            )));
+        }
+        warnings.push(format!(
+            "omega = {w:.6} rad/s: negative radiation damping seen by the PTOs (eigenvalue              {lmin:.3e}, {:.1e} of the largest) clipped to zero",
+            -lmin / gmax
+        ));
+        let m = gk.nrows();
+        let clipped = e.eigenvalues.map(|v| v.max(0.0));
+        let r = &e.eigenvectors * DMatrix::from_diagonal(&clipped) * e.eigenvectors.transpose();
+        out.push(DMatrix::from_fn(m, m, |i, j| {
+            Complex64::new(r[(i, j)], r[(m + i, j)])
+        }));
+    }
+    Ok((out, warnings))
 }
 
 fn phase_table(t: &[f64], w0: f64, nh: usize) -> Vec<Complex64> {

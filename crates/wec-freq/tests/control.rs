@@ -333,3 +333,52 @@ fn infeasible_limits_name_the_constraints() {
     .unwrap();
     assert!(bad.to_string().contains("max_velocity"), "{bad}");
 }
+
+/// WecOptTool 3.3's first tutorial (WaveBot, 0.3 Hz, A = 0.0625 m, phase 30°, 10 harmonics,
+/// |F| ≤ 750 N at 80 points per period) on the same Capytaine BEM file (written by
+/// `bench/wecopttool/`): WecOptTool's SLSQP optimum is −48.889611717 W (its sign: negative
+/// = absorbed). Same discretisation here (no refinement), so the optima must agree to the
+/// solvers' tolerances.
+#[test]
+fn wavebot_force_limited_optimum_matches_wecopttool() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/wavebot_bem.nc");
+    let data = wec_hydro::formats::netcdf::read_capytaine_nc(&path).unwrap();
+    let w = std::f64::consts::TAU * 0.3;
+    let sea = WaveComponents::regular(0.0625, w, 30f64.to_radians());
+    let dev = Device::single(&data, 0.0, 0.0);
+    let opts = ControlOptions {
+        harmonics: Some(10),
+        collocation: Some(80),
+        refine: false,
+        limits: PtoLimits {
+            max_force: Some(750.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let pr = ControlProblem::new(&dev, &sea, &opts).unwrap();
+    // Negative BEM damping at high harmonics is clipped and reported.
+    assert!(!pr.warnings().is_empty());
+    let s = pr.solve().unwrap();
+    let wecopttool = 48.889611716905236;
+    eprintln!(
+        "WaveBot: {:.9} W (WecOptTool {wecopttool:.9}), max force {:.3} N, {} it",
+        s.power_mechanical, s.force_max[0], s.iterations
+    );
+    assert!((s.power_mechanical / wecopttool - 1.0).abs() < 1e-6);
+    assert!(s.active.force);
+    // With refinement the limit holds everywhere and the power drops only slightly.
+    let pr2 = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            refine: true,
+            ..opts
+        },
+    )
+    .unwrap();
+    let s2 = pr2.solve().unwrap();
+    assert!(s2.force_max[0] <= 750.0 * (1.0 + 1e-5));
+    assert!(s2.power_mechanical <= s.power_mechanical * (1.0 + 1e-9));
+    assert!(s2.power_mechanical > 0.999 * s.power_mechanical);
+}

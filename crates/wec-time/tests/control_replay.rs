@@ -115,3 +115,112 @@ fn irregular_sea_stroke_limited_optimal_force_replays_within_one_percent() {
     assert!((pt / pf - 1.0).abs() < 0.01);
     assert!((xt / xf - 1.0).abs() < 0.01);
 }
+
+/// Structured controllers under a force limit (Ex. 3.1 hemisphere, 200 kN): the optimal
+/// control (QP) against the best linear PI law that respects the limit (frequency domain),
+/// the best damping-only law, and the best *saturated* PI law `u = clip(−Cẏ − Ky, ±F_max)`
+/// found by a brute-force grid of time-domain runs (wec_time::Saturated around a linear PTO;
+/// it is non-linear, so only the time domain evaluates it). The optimum (40 harmonics) must
+/// beat every one of them; the gaps are printed for docs/validation.md.
+#[test]
+fn force_limited_optimum_beats_saturated_pi_grid() {
+    use wec_time::{LinearPto, Saturated};
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let mem = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
+    let w = std::f64::consts::TAU / 9.0;
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let fmax = 2.0e5;
+    let dev = Device::single(&h, 0.0, 0.0);
+    let pr = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            limits: PtoLimits {
+                max_force: Some(fmax),
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // A clipped (square-wave-like) force has every odd harmonic: the 10-harmonic optimum
+    // (8.49e4 W) is *below* the best saturated PI law; with 40 harmonics (8.64e4 W) it is
+    // above (convergence in K: 8.27, 8.49, 8.61, 8.64, 8.65, 8.66 ×1e4 W for K = 5 … 160).
+    let opt = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            harmonics: Some(40),
+            limits: PtoLimits {
+                max_force: Some(fmax),
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .solve()
+    .unwrap()
+    .power_mechanical;
+    let pi = pr.best_pi().unwrap();
+    let damp = pr.best_damping().unwrap();
+    let unconstrained = pr.unconstrained_power();
+    let wave = WaveInput::Components(sea.clone());
+    let cfg = SimulationConfig {
+        dt: 0.05,
+        duration: 300.0,
+        ramp: Some(20.0),
+        averaging: Averaging::WholePeriodsAfter(150.0),
+        ..Default::default()
+    };
+    let sim = Simulation::with_memory(&h, &mem, &wave, &cfg).unwrap();
+    let run = |c: f64, k: f64| -> f64 {
+        let inner = LinearPto::single(c, k).unwrap();
+        let sat = Saturated::new(Box::new(inner), &[1.0], fmax).unwrap();
+        sim.run(&sat).unwrap().summary.mean_pto_power
+    };
+    // Grid around the unconstrained reactive law (C*, K*): C from C*/3 to 30 C*, K from
+    // 1.2 K* to −0.6 K* (K* < 0), then a finer grid around the best point.
+    let (c_opt, k_opt) = dev.optimal_reactive(w, 0).unwrap();
+    let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
+    let (mut lc0, mut lc1) = ((c_opt / 3.0).ln(), (c_opt * 30.0).ln());
+    let (mut k0, mut k1) = (1.2 * k_opt, -0.6 * k_opt);
+    let n = 9;
+    let mut runs = 0;
+    for _round in 0..2 {
+        for i in 0..n {
+            let c = (lc0 + (lc1 - lc0) * i as f64 / (n - 1) as f64).exp();
+            for j in 0..n {
+                let k = k0 + (k1 - k0) * j as f64 / (n - 1) as f64;
+                let p = run(c, k);
+                runs += 1;
+                if p > best.0 {
+                    best = (p, c, k);
+                }
+            }
+        }
+        let dlc = (lc1 - lc0) / (n - 1) as f64;
+        let dk = (k1 - k0) / (n - 1) as f64;
+        lc0 = best.1.ln() - dlc;
+        lc1 = best.1.ln() + dlc;
+        k0 = best.2 - dk;
+        k1 = best.2 + dk;
+    }
+    eprintln!(
+        "force limit {fmax:e} N: optimal {opt:.5e} W; saturated PI (TD grid, {runs} runs) \
+         {:.5e} W at C = {:.4e}, K = {:.4e} ({:.1} % of optimal); linear PI {:.5e} W ({:.1} %); \
+         damping only {:.5e} W ({:.1} %); unconstrained {unconstrained:.5e} W",
+        best.0,
+        best.1,
+        best.2,
+        100.0 * best.0 / opt,
+        pi.solution.power_mechanical,
+        100.0 * pi.solution.power_mechanical / opt,
+        damp.solution.power_mechanical,
+        100.0 * damp.solution.power_mechanical / opt,
+    );
+    // The TD mean power has ~1e-4 relative error (replay test).
+    assert!(opt >= best.0 * (1.0 + 1e-3));
+    assert!(opt >= pi.solution.power_mechanical * (1.0 - 1e-7));
+    assert!(best.0 >= pi.solution.power_mechanical * (1.0 - 1e-2));
+}
