@@ -11,6 +11,7 @@ pub mod dof;
 pub mod error;
 pub mod formats;
 pub mod hemisphere;
+pub mod import;
 pub mod io;
 pub mod model;
 pub mod wamit;

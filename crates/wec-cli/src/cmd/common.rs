@@ -18,10 +18,14 @@ pub struct BodyArgs {
     /// Hemisphere radius a [m] (> 0).
     #[arg(long, allow_hyphen_values = true)]
     pub radius: Option<f64>,
-    /// Hydrodynamic data file (HydroData JSON, e.g. written by `wec bem --out`) instead of the
-    /// analytic hemisphere.
+    /// Hydrodynamic data instead of the analytic hemisphere, any format `wec hydro show`
+    /// reads: HydroData JSON (`wec bem --out`), WAMIT (`run.out`, `run.1` or the prefix `run`;
+    /// ρ = 1000 kg/m³), a NEMOH directory or its `Nemoh.cal`, AQWA `.AH1`. Checked on import.
     #[arg(long, conflicts_with = "radius")]
     pub hydro: Option<PathBuf>,
+    /// Use `--hydro` data even when the import checks call them unusable.
+    #[arg(long, requires = "hydro")]
+    pub force: bool,
     /// The mode of body 1 that the PTO drives when `--hydro` holds several DOFs (surge, sway,
     /// heave, roll, pitch or yaw); the model keeps that one DOF, as the chapter's heaving body.
     #[arg(long, default_value = "heave", requires = "hydro")]
@@ -73,7 +77,11 @@ impl BodyArgs {
     /// Build the body; `radius_override` replaces `--radius` (used by sizing optimisations).
     pub fn build(&self, radius_override: Option<f64>) -> Result<Body> {
         if let Some(path) = &self.hydro {
-            let d = wec_hydro::io::read_hydro_json(path)
+            let opts = wec_hydro::formats::ReadOptions {
+                force: self.force,
+                ..Default::default()
+            };
+            let d = wec_hydro::formats::read(path, &opts)
                 .with_context(|| format!("--hydro {}", path.display()))?;
             let Some(mode) = Mode::parse(&self.mode) else {
                 bail!(
