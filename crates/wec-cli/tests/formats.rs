@@ -1,5 +1,5 @@
 //! `--hydro FILE` accepts every readable format: the cylinder of data/bem-formats from WAMIT
-//! (`.out`, `.1` or the prefix), NEMOH (directory or `Nemoh.cal`) and AQWA gives the same
+//! (`.out`, `.1` or the prefix), NEMOH (directory or `Nemoh.cal`), AQWA and Capytaine NetCDF gives the same
 //! maximum power |F|²/(8B) (3.37) per unit density.
 
 mod common;
@@ -28,6 +28,8 @@ fn freq_reads_every_text_format() {
         ("cylinder/nemoh-v2.3", 1000.0),
         ("cylinder/nemoh-v3.0.2/Nemoh.cal", 1000.0),
         ("cylinder/aqwa/cylinder.AH1", 1025.0),
+        // Depth 50 m instead of 3 m: at ω = 3.14 rad/s kh > 3 at both depths.
+        ("capytaine/cylinder_hydrodynamics.nc", 1000.0),
     ] {
         let f = data(p);
         let v = json_of(&[&["freq", "--hydro", f.as_str()][..], &opt[..]].concat());

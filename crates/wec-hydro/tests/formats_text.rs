@@ -134,20 +134,33 @@ fn haskind_heave_and_positive_damping_below_the_irregular_frequencies() {
     }
 }
 
-/// Complex excitation and A, B of every code against WAMIT's, per unit density (AQWA used
-/// ρ = 1025, g = 9.807; the others 1000, 9.81), at frequencies away from irregular ones.
+/// Complex excitation and A, B of every code (NEMOH 2.3, 3.0.2, AQWA, Capytaine) against
+/// WAMIT's, per unit density (AQWA used ρ = 1025, g = 9.807; the others 1000, 9.81), at
+/// frequencies away from irregular ones.
 #[test]
 fn the_codes_agree_on_the_cylinder() {
     let wamit = load("cylinder/wamit/cyl.out");
-    // Tolerance: NEMOH and AQWA use their own low-order meshes of the cylinder, WAMIT its
-    // higher-order geometry; A33/B33 differ between them by up to ~2 % (the spread of the
-    // table in docs/validation.md). 4 % leaves room without hiding a factor (ρ, ω, 2π).
-    let tol = 0.04;
-    for p in &CYLINDERS[1..] {
+    // Tolerance from the mesh differences: NEMOH and Capytaine use the same low-order mesh
+    // (cylinder.dat), AQWA its own, WAMIT its geometry file cyl.gdf. The three low-order codes
+    // agree with each other within ~1 % (2 % in B33 near 6 rad/s) and all sit 3–4.3 % above
+    // WAMIT in B11, 2–2.6 % in A11 (measured, 1–6 rad/s; table in docs/validation.md). 5 %
+    // covers that spread without hiding a factor (ρ, ω, 2π) or a convention error (O(1)).
+    let tol = 0.05;
+    // Capytaine's run is at depth 50 m, the others at 3 m: compare it where both depths are
+    // deep water for the waves (kh > 3 at 3 m from ω ≈ 3.2 rad/s; tanh(kh) > 0.995).
+    let mut sets: Vec<(&str, Vec<f64>)> = CYLINDERS[1..]
+        .iter()
+        .map(|&p| (p, vec![0.5, 1.0, 2.0, 3.0, 5.0]))
+        .collect();
+    sets.push((
+        "capytaine/cylinder_hydrodynamics.nc",
+        vec![3.5, 4.0, 5.0, 6.0],
+    ));
+    for (p, omegas) in &sets {
         let d = load(p);
         let rho = d.density / wamit.density;
         let g = d.gravity / wamit.gravity;
-        for w in [0.5, 1.0, 2.0, 3.0, 5.0] {
+        for &w in omegas {
             let (a, b) = (d.added_mass(w) / rho, d.radiation_damping(w) / rho);
             let (aw, bw) = (wamit.added_mass(w), wamit.radiation_damping(w));
             for (i, j) in [(0, 0), (2, 2), (4, 4), (0, 4)] {
