@@ -31,6 +31,43 @@ pub enum WaveInput {
     /// Linear wave components (a regular wave is a single component); see
     /// [`wec_waves::components`].
     Components(WaveComponents),
+    /// An excitation force given as samples, made from an elevation record by the
+    /// excitation impulse response ([`crate::elevation`], MODEL.md §11). Its
+    /// [`RecordedExcitation::components`] (the record's Fourier components) give the
+    /// frequency content (time-step check, frequency-domain comparison, wave kinematics).
+    Record(Box<RecordedExcitation>),
+}
+
+/// Excitation force samples `f_e,d(t₀ + k h)` [N, N·m] with the Fourier components of the
+/// elevation record they came from (built by [`crate::elevation::ExcitationKernel::excite`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordedExcitation {
+    /// The record's Fourier components (MODEL.md (11.1)), cut at the kernel's `ω_c`.
+    pub components: WaveComponents,
+    /// Time of the first sample [s].
+    pub start: f64,
+    /// Sample step [s].
+    pub step: f64,
+    /// Force samples per DOF, `force[d][k]` [N, N·m] (at least 8 per DOF).
+    pub force: Vec<Vec<f64>>,
+}
+
+impl RecordedExcitation {
+    /// Time of the last sample [s].
+    pub fn end(&self) -> f64 {
+        self.start + (self.force.first().map_or(1, |f| f.len()) - 1) as f64 * self.step
+    }
+
+    /// `f_e,d(t)` by 8-point Lagrange interpolation of the samples (one-sided at the ends).
+    pub fn at(&self, d: usize, t: f64) -> f64 {
+        let f = &self.force[d];
+        let n = f.len();
+        let u = (t - self.start) / self.step;
+        let j0 = (u.floor() as i64 - 3).clamp(0, n as i64 - 8) as usize;
+        let theta = u - (j0 + 3) as f64;
+        let w = lagrange8(theta);
+        w.iter().enumerate().map(|(j, wj)| wj * f[j0 + j]).sum()
+    }
 }
 
 impl WaveInput {
@@ -44,12 +81,37 @@ impl WaveInput {
         match self {
             WaveInput::Calm => None,
             WaveInput::Components(c) => Some(c),
+            WaveInput::Record(r) => Some(&r.components),
         }
     }
 
     /// Check the components: finite, `ω > 0`, amplitudes ≥ 0, equal lengths.
     pub fn validate(&self) -> Result<(), TimeError> {
-        if let WaveInput::Components(c) = self {
+        if let WaveInput::Record(r) = self {
+            if !(r.step.is_finite() && r.step > 0.0 && r.start.is_finite()) {
+                return Err(TimeError::out_of_range(
+                    "excitation record step",
+                    r.step,
+                    "a finite number > 0 s",
+                ));
+            }
+            for (d, f) in r.force.iter().enumerate() {
+                if f.len() < 8 || f.len() != r.force[0].len() {
+                    return Err(TimeError::Invalid(format!(
+                        "excitation record: DOF {d} has {} samples (at least 8, equal for all)",
+                        f.len()
+                    )));
+                }
+                if let Some(k) = f.iter().position(|x| !x.is_finite()) {
+                    return Err(TimeError::out_of_range(
+                        &format!("excitation record DOF {d} sample {k}"),
+                        f[k],
+                        "a finite force",
+                    ));
+                }
+            }
+        }
+        if let Some(c) = self.components() {
             let m = c.omega.len();
             if c.amplitude.len() != m || c.phase.len() != m {
                 return Err(TimeError::Invalid(format!(
@@ -103,9 +165,9 @@ impl WaveInput {
 
 /// Complex excitation amplitudes `F_i = Γ(ω_i, β) A_i e^{iφ_i}` [N, N·m] of each component.
 pub fn component_forces(hydro: &dyn Hydrodynamics, wave: &WaveInput) -> Vec<DVector<Complex64>> {
-    match wave {
-        WaveInput::Calm => Vec::new(),
-        WaveInput::Components(c) => (0..c.omega.len())
+    match wave.components() {
+        None => Vec::new(),
+        Some(c) => (0..c.omega.len())
             .map(|i| {
                 let g = hydro.excitation(c.omega[i], c.heading);
                 let e = Complex64::from_polar(c.amplitude[i], c.phase[i]);
@@ -148,6 +210,68 @@ fn lagrange8(theta: f64) -> [f64; 8] {
 }
 
 impl ExcitationSeries {
+    /// `f_e` at `t = k h`, `k = −PAD ..= steps + PAD`, interpolated from a recorded
+    /// excitation, which must cover `[0, steps h]` (and have `n` DOFs).
+    pub(crate) fn from_record(
+        n: usize,
+        rec: &RecordedExcitation,
+        h: f64,
+        steps: usize,
+        ramp: Option<f64>,
+    ) -> Result<Self, TimeError> {
+        if rec.force.len() != n {
+            return Err(TimeError::Invalid(format!(
+                "the excitation record has {} DOFs, the model {n}",
+                rec.force.len()
+            )));
+        }
+        let t_end = steps as f64 * h;
+        let slack = 1e-6 * rec.step;
+        if rec.start > slack || rec.end() < t_end - slack {
+            return Err(TimeError::out_of_range(
+                "duration",
+                t_end,
+                &format!(
+                    "within the excitation record, which covers t = {} … {} s (the run needs \
+                     0 … {t_end} s)",
+                    rec.start,
+                    rec.end()
+                ),
+            ));
+        }
+        let len = steps + 1 + 2 * PAD;
+        let mut data = vec![0.0; len * n];
+        for k in 0..len {
+            let t = (k as f64 - PAD as f64) * h;
+            for d in 0..n {
+                data[k * n + d] = rec.at(d, t);
+            }
+        }
+        Ok(Self::from_data(n, h, steps, data, ramp))
+    }
+
+    fn from_data(n: usize, h: f64, steps: usize, data: Vec<f64>, ramp: Option<f64>) -> Self {
+        let w = lagrange8(0.5);
+        let mut half = vec![0.0; (steps + 1) * n];
+        for k in 0..=steps {
+            let k0 = k + PAD - 3;
+            for d in 0..n {
+                let mut s = 0.0;
+                for (j, wj) in w.iter().enumerate() {
+                    s += wj * data[(k0 + j) * n + d];
+                }
+                half[k * n + d] = s;
+            }
+        }
+        ExcitationSeries {
+            n,
+            h,
+            data,
+            half,
+            ramp,
+        }
+    }
+
     /// Synthesise `f_e` at `t = k h`, `k = −PAD ..= steps + PAD`.
     pub(crate) fn new(
         n: usize,

@@ -12,6 +12,8 @@
 //! * [`memory`] — memory functions (3.51), reconstruction of A and B (3.48–3.49);
 //! * [`state_space`] — vector-fitted state-space radiation;
 //! * [`excitation`] — wave input and excitation synthesis (3.62);
+//! * [`elevation`] — excitation of a recorded elevation by the excitation impulse response
+//!   (MODEL.md §11);
 //! * [`pto`] — the [`Pto`] trait, [`LinearPto`], [`CoulombPto`], [`PrescribedForcePto`];
 //! * [`drag`] — quadratic viscous drag as a force element (MODEL.md §9);
 //! * [`elements`] — force saturation, end stops, declutching (MODEL.md §10);
@@ -28,6 +30,7 @@
 pub mod compose;
 pub mod drag;
 pub mod elements;
+pub mod elevation;
 pub mod error;
 pub mod excitation;
 pub mod freq;
@@ -42,8 +45,9 @@ pub mod hydraulic;
 pub use compose::PtoSet;
 pub use drag::DragForce;
 pub use elements::{Declutched, EndStop, Saturated};
+pub use elevation::ExcitationKernel;
 pub use error::{TimeError, Warning, WarningKind};
-pub use excitation::WaveInput;
+pub use excitation::{RecordedExcitation, WaveInput};
 pub use memory::{MemoryFunctions, MemoryOptions};
 pub use output::{Event, EventKind, SimulationResult, Summary, TimeSeries};
 pub use pto::{CoulombElement, CoulombPto, LinearPto, NoPto, PrescribedForcePto, Pto};

@@ -479,7 +479,10 @@ impl Simulation {
             }
         }
         let omegas = wave.components().map_or(Vec::new(), |c| c.omega.clone());
-        let excitation = ExcitationSeries::new(n, &forces, &omegas, dt, steps, config.ramp);
+        let excitation = match wave {
+            WaveInput::Record(r) => ExcitationSeries::from_record(n, r, dt, steps, config.ramp)?,
+            _ => ExcitationSeries::new(n, &forces, &omegas, dt, steps, config.ramp),
+        };
         let points: Vec<FrequencyPoint> = omegas
             .iter()
             .zip(&forces)

@@ -7,13 +7,14 @@
 //! [`spectrum`] (the [`Spectrum`] trait, Pierson–Moskowitz in the chapter's form,
 //! Bretschneider, JONSWAP, tabulated/CSV, moments, Hs, Te, Tp, power per metre),
 //! [`components`] (discrete components, the chapter's 225-component grid, seeded
-//! realisations), [`kinematics`] (particle velocity below the surface), [`rng`] (xoshiro256** seeded by SplitMix64), [`quadrature`] (adaptive
+//! realisations), [`elevation`] (recorded elevation and its Fourier decomposition), [`kinematics`] (particle velocity below the surface), [`rng`] (xoshiro256** seeded by SplitMix64), [`quadrature`] (adaptive
 //! Gauss–Kronrod used for the moments) and [`error`].
 
 #![warn(missing_docs)]
 
 pub mod components;
 pub mod dispersion;
+pub mod elevation;
 pub mod error;
 pub mod kinematics;
 pub mod quadrature;
