@@ -268,3 +268,85 @@ fn rm3_drag_irregular_fd_matches_td() {
         report(&format!("irregular, relative to waves: {waves}"), &c);
     }
 }
+
+/// A rotational DOF: the RM3 float alone in pitch (WAMIT hydrostatics; mass ρV at the
+/// centre of gravity (0, 0, −0.72 m) with WEC-Sim's RM3 inertia I_yy = 2.0907·10⁷ kg·m²), a
+/// rotational damper 10⁸ N·m·s/rad to the ground, drag on a drag centre 8 m from the pitch
+/// axis moving along x (lever L = 8 m, n = x̂, wave velocity at (0, 0, −2 m)), C_d = 1,
+/// A = 40 m²; regular wave H = 2.5 m, T = 6 s. FD describing function vs TD.
+#[test]
+fn rm3_float_pitch_drag_fd_matches_td() {
+    let d = read_wamit(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/rm3/rm3")).unwrap();
+    let mut b = AssemblyBuilder::new();
+    let s = b.data_source(d);
+    let mut float = BodySpec::new("float", s, 0, &[Mode::Pitch]);
+    float.mass = wec_freq::multibody::BodyMass::Rigid {
+        mass: 1000.0 * 725.8333,
+        centre_of_gravity: [0.0, 0.0, -0.72],
+        inertia: [
+            [2.0907e7, 0.0, 0.0],
+            [0.0, 2.0907e7, 0.0],
+            [0.0, 0.0, 3.7085e7],
+        ],
+    };
+    b.body(float);
+    let asm = b.build().unwrap();
+    let c = 1.0e8;
+    let mut spec = DragSpec::new(0, 1.0, 40.0).at([0.0, 0.0, -2.0]);
+    spec.lever = Some(8.0);
+    spec.direction = Some([1.0, 0.0, 0.0]);
+    let drag = vec![QuadraticDrag::new(&asm, &spec).unwrap()];
+    let wave = WaveInput::regular(1.25, 2.0 * std::f64::consts::PI / 6.0, 0.0);
+    let sea = wave.components().unwrap().clone();
+    let mut mb = MultiBody::new(asm.clone());
+    mb.ptos
+        .push(asm.ground_pto("pto", "float", Mode::Pitch, c, 0.0).unwrap());
+    let fd = mb
+        .device()
+        .respond_with_drag(&drag, &sea, &DragLinearisationOptions::default())
+        .unwrap();
+    let p_nodrag = mb.device().respond(sea.omega[0], 1.25).unwrap().power;
+    let mem = MemoryFunctions::compute(&asm, &MemoryOptions::default()).unwrap();
+    let cfg = SimulationConfig {
+        duration: 400.0,
+        ..Default::default()
+    };
+    let sim = Simulation::with_memory(&asm, &mem, &wave, &cfg).unwrap();
+    let set = PtoSet::new(1)
+        .with("pto", LinearPto::single(c, 0.0).unwrap())
+        .unwrap()
+        .with("drag", DragForce::new(&asm, &drag, &wave, None).unwrap())
+        .unwrap();
+    let r = sim.run(&set).unwrap();
+    let p = set.mean_powers(&r).unwrap();
+    let ts = &r.series;
+    let i0 = ts
+        .time
+        .iter()
+        .position(|&t| t >= r.summary.averaging_start - 1e-9)
+        .unwrap();
+    let w = sea.omega[0];
+    let (xs, tt) = (&ts.position[0][i0..], &ts.time[i0..]);
+    let mut acc = Complex64::new(0.0, 0.0);
+    for q in 0..xs.len() - 1 {
+        acc += (Complex64::from_polar(xs[q], -w * tt[q])
+            + Complex64::from_polar(xs[q + 1], -w * tt[q + 1]))
+            * (0.5 * (tt[q + 1] - tt[q]));
+    }
+    let x_td = 2.0 * acc.norm() / (tt[tt.len() - 1] - tt[0]);
+    let (ep, ex) = (fd.power / p[0] - 1.0, fd.displacement_size[0] / x_td - 1.0);
+    eprintln!(
+        "pitch: P without drag {:.4} kW; P_TD = {:.4} kW, P_FD = {:.4} kW ({:+.2} %); pitch {:.5} vs \
+         {:.5} rad ({:+.2} %); B_eq = {:.4e} kg/s, |V_r| = {:.4} m/s",
+        p_nodrag / 1e3,
+        p[0] / 1e3,
+        fd.power / 1e3,
+        100.0 * ep,
+        x_td,
+        fd.displacement_size[0],
+        100.0 * ex,
+        fd.equivalent_damping[0],
+        fd.relative_velocity[0]
+    );
+    assert!(ep.abs() < 0.03 && ex.abs() < 0.03, "{ep} {ex}");
+}
