@@ -12,9 +12,12 @@
 //! bodies; with a real PTO, combine them with [`crate::PtoSet`], which integrates each
 //! member's work separately. The force is `C¹` in the velocity, so RK4 keeps its order.
 //!
-//! `u_w(t)` is summed directly over the components (`Σ |û_i| cos(ω_i t + ψ_i)`, one cosine
-//! per component and term per right-hand-side evaluation): exact at any event time, and
-//! cheap next to the radiation convolution for the tens-to-hundreds of components used.
+//! `u_w(t) = Σ_i |û_i| cos(ω_i t + ψ_i)` is summed directly over the components by
+//! [`DragForce::new`] (one cosine per component and term per right-hand-side evaluation:
+//! ~20× the cost of a 2-DOF run with 225 components). [`DragForce::for_run`] tabulates it
+//! once on the half-step grid `t = k h/2` of the run — where RK4 evaluates it — by the
+//! three-term recurrence `c_{k+1} = 2 cos(ω_i h/2) c_k − c_{k−1}` (re-seeded from `cos` every
+//! 512 samples, round-off ~10⁻¹²), and falls back to the direct sum off the grid (events).
 
 use wec_freq::drag::QuadraticDrag;
 use wec_hydro::Hydrodynamics;
@@ -38,7 +41,11 @@ pub struct DragForce {
     terms: Vec<QuadraticDrag>,
     kin: Vec<Kinematics>,
     ramp: Option<f64>,
+    /// Tabulated `u_w` (without ramp) at `t = k δ`: `(δ, [term][k])`.
+    table: Option<(f64, Vec<Vec<f64>>)>,
 }
+
+const RESYNC: usize = 512;
 
 impl DragForce {
     /// Drag terms `terms` on a model of `hydro.n_dofs()` DOFs, with the wave velocity of
@@ -88,7 +95,78 @@ impl DragForce {
             terms: terms.to_vec(),
             kin,
             ramp,
+            table: None,
         })
+    }
+
+    /// As [`DragForce::new`] for a run with `config` (its ramp), with `u_w` tabulated on the
+    /// run's half-step grid up to `config.duration` (module docs).
+    pub fn for_run(
+        hydro: &dyn Hydrodynamics,
+        terms: &[QuadraticDrag],
+        wave: &WaveInput,
+        config: &crate::SimulationConfig,
+    ) -> Result<Self, TimeError> {
+        let mut d = Self::new(hydro, terms, wave, config.ramp)?;
+        let h = crate::error::positive("dt", config.dt)?;
+        let duration = crate::error::positive("duration", config.duration)?;
+        let delta = 0.5 * h;
+        let len = (duration / delta).ceil() as usize + 3;
+        if len > 2_000_000_000 {
+            return Err(TimeError::out_of_range(
+                "duration / dt",
+                duration / h,
+                "at most 10⁹ steps",
+            ));
+        }
+        let tables = d
+            .kin
+            .iter()
+            .map(|k| {
+                let m = k.omega.len();
+                let c2: Vec<f64> = k.omega.iter().map(|w| 2.0 * (w * delta).cos()).collect();
+                let (mut prev, mut cur) = (vec![0.0; m], vec![0.0; m]);
+                (0..len)
+                    .map(|q| {
+                        if q % RESYNC == 0 {
+                            let t = q as f64 * delta;
+                            let mut s = 0.0;
+                            for i in 0..m {
+                                prev[i] =
+                                    k.amplitude[i] * (k.omega[i] * (t - delta) + k.phase[i]).cos();
+                                cur[i] = k.amplitude[i] * (k.omega[i] * t + k.phase[i]).cos();
+                                s += cur[i];
+                            }
+                            s
+                        } else {
+                            // Four accumulators: vectorisable, fixed summation order.
+                            let mut acc = [0.0f64; 4];
+                            let mut i = 0;
+                            while i + 4 <= m {
+                                for l in 0..4 {
+                                    let nx = c2[i + l] * cur[i + l] - prev[i + l];
+                                    prev[i + l] = cur[i + l];
+                                    cur[i + l] = nx;
+                                    acc[l] += nx;
+                                }
+                                i += 4;
+                            }
+                            let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+                            while i < m {
+                                let nx = c2[i] * cur[i] - prev[i];
+                                prev[i] = cur[i];
+                                cur[i] = nx;
+                                s += nx;
+                                i += 1;
+                            }
+                            s
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        d.table = Some((delta, tables));
+        Ok(d)
     }
 
     /// The drag terms.
@@ -99,6 +177,13 @@ impl DragForce {
     /// Undisturbed wave velocity `u_w(t)` [m/s] along the direction of term `q` at its point
     /// (including the ramp).
     pub fn wave_velocity(&self, q: usize, t: f64) -> f64 {
+        if let Some((delta, tab)) = &self.table {
+            let u = t / delta;
+            let k = u.round();
+            if (u - k).abs() <= 1e-7 && k >= 0.0 && (k as usize) < tab[q].len() {
+                return tab[q][k as usize] * self.ramp_factor(t);
+            }
+        }
         let k = &self.kin[q];
         let mut s = 0.0;
         for i in 0..k.omega.len() {

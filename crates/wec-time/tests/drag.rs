@@ -168,13 +168,21 @@ fn run_rm3(wave: &WaveInput, duration: f64, waves: bool) -> Compare {
         ..Default::default()
     };
     let sim = Simulation::with_memory(&asm, &mem, wave, &cfg).unwrap();
-    let set = PtoSet::new(2)
-        .with("pto", LinearPto::relative(2, 0, 1, c, 0.0).unwrap())
-        .unwrap()
-        .with("drag", DragForce::new(&asm, &drag, wave, cfg.ramp).unwrap())
-        .unwrap();
+    let set = |d: DragForce| {
+        PtoSet::new(2)
+            .with("pto", LinearPto::relative(2, 0, 1, c, 0.0).unwrap())
+            .unwrap()
+            .with("drag", d)
+            .unwrap()
+    };
+    let set_direct = set(DragForce::new(&asm, &drag, wave, cfg.ramp).unwrap());
+    let set = set(DragForce::for_run(&asm, &drag, wave, &cfg).unwrap());
     let r = sim.run(&set).unwrap();
     let p = set.mean_powers(&r).unwrap();
+    // The tabulated wave velocity (for_run) is the direct sum to round-off.
+    let rd = sim.run(&set_direct).unwrap();
+    let pd = set_direct.mean_powers(&rd).unwrap();
+    assert!((pd[0] / p[0] - 1.0).abs() < 1e-9, "{pd:?} vs {p:?}");
     let ts = &r.series;
     let i0 = ts
         .time
