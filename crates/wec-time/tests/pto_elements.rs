@@ -230,3 +230,56 @@ fn declutching_closed_form_and_energy() {
     assert_eq!(a.series.position, b.series.position);
     assert_eq!(a.series.velocity, b.series.velocity);
 }
+
+/// A PtoSet with a Coulomb member and a linear member on the hemisphere in a regular wave:
+/// the same run as the one Coulomb PTO with that linear part built in (same forces, same
+/// numbers), the members' mean powers add up to the total, and the linear member's is
+/// `⟨C ξ'²⟩` from the recorded velocities (trapezoid, to its sampling error).
+#[test]
+fn pto_set_with_a_coulomb_member_splits_the_power() {
+    use wec_hydro::Hemisphere;
+    use wec_time::CoulombPto;
+    let hemi = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let mem = MemoryFunctions::compute(&hemi, &MemoryOptions::default()).unwrap();
+    let wave = WaveInput::regular(1.0, 2.0 * std::f64::consts::PI / 8.0, 0.0);
+    let cfg = SimulationConfig {
+        duration: 300.0,
+        ..Default::default()
+    };
+    let sim = Simulation::with_memory(&hemi, &mem, &wave, &cfg).unwrap();
+    let (c, phi) = (1.0e5, 5.0e4);
+    let lin = LinearPto::single(c, 0.0).unwrap();
+    let one = CoulombPto::single(phi, 1.0)
+        .unwrap()
+        .with_linear(lin.clone())
+        .unwrap();
+    let set = PtoSet::new(1)
+        .with("damper", lin)
+        .unwrap()
+        .with("coulomb", CoulombPto::single(phi, 1.0).unwrap())
+        .unwrap();
+    let r1 = sim.run(&one).unwrap();
+    let rs = sim.run(&set).unwrap();
+    assert_eq!(r1.series.position, rs.series.position);
+    assert_eq!(r1.summary.mean_pto_power, rs.summary.mean_pto_power);
+    let p = set.mean_powers(&rs).unwrap();
+    let total = rs.summary.mean_pto_power;
+    assert!((p[0] + p[1] - total).abs() < 1e-12 * total);
+    let ts = &rs.series;
+    let i0 = ts
+        .time
+        .iter()
+        .position(|&t| (t - rs.summary.averaging_start).abs() < 1e-9)
+        .unwrap();
+    let v = &ts.velocity[0][i0..];
+    let mut acc = 0.0;
+    for q in 0..v.len() - 1 {
+        acc += 0.5 * c * (v[q] * v[q] + v[q + 1] * v[q + 1]) * cfg.dt;
+    }
+    let p_lin = acc / (rs.summary.averaging_end - rs.summary.averaging_start);
+    eprintln!("members {p:?} W, total {total:.6e} W, <C v²> {p_lin:.6e} W");
+    // Trapezoid on 0.1-s samples against the RK4 work integral: O(dt²) of a smooth motion
+    // (measured 8e-6 here; the stops' kinks are where it is largest).
+    assert!((p[0] / p_lin - 1.0).abs() < 1e-4, "{} vs {p_lin}", p[0]);
+    assert!(p[1] > 0.0);
+}

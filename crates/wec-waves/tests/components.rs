@@ -287,3 +287,32 @@ proptest! {
         prop_assert_eq!(d.frequencies().len(), n);
     }
 }
+
+/// An elevation file read from disk (relative path of a temporary file) and refused when a
+/// row breaks the equal steps; the error names the line.
+#[test]
+fn elevation_record_file_round_trip() {
+    use wec_waves::elevation::ElevationRecord;
+    let dir = std::env::temp_dir().join(format!("wec-elev-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("eta.csv");
+    std::fs::write(
+        &good,
+        "# t [s], eta [m]\nt,eta\n0.0,0.1\n0.5,0.2\n1.0,-0.1\n1.5,0.0\n",
+    )
+    .unwrap();
+    let r = ElevationRecord::read(&good).unwrap();
+    assert_eq!((r.len(), r.step(), r.end()), (4, 0.5, 1.5));
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "0.0 0.1\n0.5 0.2\n1.1 -0.1\n").unwrap();
+    let e = ElevationRecord::read(&bad).unwrap_err().to_string();
+    assert!(
+        e.contains("line 3") && e.contains("unequal time step"),
+        "{e}"
+    );
+    let e = ElevationRecord::read(dir.join("missing.csv"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("missing.csv"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
