@@ -347,14 +347,27 @@ impl EndStop {
         count
     }
 
-    /// Column of the penetration output in `series` (by name; also inside a
-    /// [`crate::PtoSet`], where it is prefixed), and the impacts counted there.
+    /// Impacts counted in the first output column of `series` whose name ends with
+    /// `name_suffix` (e.g. `"end_stop_penetration"`, or `"stop.end_stop_penetration"` for the
+    /// member `stop` of a [`crate::PtoSet`], where names are prefixed); `None` without one.
     pub fn impacts_in(series: &TimeSeries, name_suffix: &str) -> Option<usize> {
         let q = series
             .pto_output_names
             .iter()
             .position(|s| s.ends_with(name_suffix))?;
         Some(Self::count_impacts(&series.pto_outputs[q]))
+    }
+
+    /// Impacts of every end stop recorded in `series`: `(column name, impacts)` for each
+    /// output column ending with `end_stop_penetration`.
+    pub fn all_impacts(series: &TimeSeries) -> Vec<(String, usize)> {
+        series
+            .pto_output_names
+            .iter()
+            .zip(&series.pto_outputs)
+            .filter(|(n, _)| n.ends_with("end_stop_penetration"))
+            .map(|(n, p)| (n.clone(), Self::count_impacts(p)))
+            .collect()
     }
 }
 

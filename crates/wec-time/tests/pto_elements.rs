@@ -122,6 +122,10 @@ fn end_stops_restitution_impacts_and_energy() {
         let (_, v) = last(&r);
         let impacts = EndStop::impacts_in(&r.series, "end_stop_penetration").unwrap();
         assert_eq!(impacts, 3);
+        assert_eq!(
+            EndStop::all_impacts(&r.series),
+            [("stop.end_stop_penetration".to_string(), 3)]
+        );
         let err = (v + e.powi(3) * v0).abs() / v0;
         let dissipated = r.final_pto_state[0];
         let work = r.final_pto_state[set.work_state(0)];
