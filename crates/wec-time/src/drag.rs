@@ -47,6 +47,9 @@ pub struct DragForce {
 
 const RESYNC: usize = 512;
 
+/// Largest table [samples over all terms] (400 MB); longer runs use the direct sum.
+const MAX_TABLE: f64 = 5.0e7;
+
 impl DragForce {
     /// Drag terms `terms` on a model of `hydro.n_dofs()` DOFs, with the wave velocity of
     /// `wave` (the run's `WaveInput`) ramped in over `ramp` [s] like the excitation (pass the
@@ -100,7 +103,8 @@ impl DragForce {
     }
 
     /// As [`DragForce::new`] for a run with `config` (its ramp), with `u_w` tabulated on the
-    /// run's half-step grid up to `config.duration` (module docs).
+    /// run's half-step grid up to `config.duration` (module docs; at most 5·10⁷ samples over
+    /// all terms, beyond which — a run of ~10⁷ steps — it keeps the direct sum).
     pub fn for_run(
         hydro: &dyn Hydrodynamics,
         terms: &[QuadraticDrag],
@@ -111,18 +115,20 @@ impl DragForce {
         let h = crate::error::positive("dt", config.dt)?;
         let duration = crate::error::positive("duration", config.duration)?;
         let delta = 0.5 * h;
-        let len = (duration / delta).ceil() as usize + 3;
-        if len > 2_000_000_000 {
-            return Err(TimeError::out_of_range(
-                "duration / dt",
-                duration / h,
-                "at most 10⁹ steps",
-            ));
+        let len_f = (duration / delta).ceil() + 3.0;
+        let with_waves = d.kin.iter().filter(|k| !k.omega.is_empty()).count();
+        if with_waves == 0 || len_f * with_waves as f64 > MAX_TABLE {
+            // Nothing to tabulate, or a table too large for memory: the direct sum.
+            return Ok(d);
         }
+        let len = len_f as usize;
         let tables = d
             .kin
             .iter()
             .map(|k| {
+                if k.omega.is_empty() {
+                    return Vec::new();
+                }
                 let m = k.omega.len();
                 let c2: Vec<f64> = k.omega.iter().map(|w| 2.0 * (w * delta).cos()).collect();
                 let (mut prev, mut cur) = (vec![0.0; m], vec![0.0; m]);

@@ -95,6 +95,24 @@ fn drag_element_uses_the_run_wave_kinematics() {
         let vr = 0.3 - uw;
         assert!((f[0] + term.coefficient() * vr.abs() * vr).abs() < 1e-9);
     }
+    // A run too long to tabulate (8·10⁸ half steps) keeps the direct sum instead of
+    // allocating gigabytes, with the same velocities.
+    let long = SimulationConfig {
+        duration: 4.0e7,
+        ramp: Some(20.0),
+        ..Default::default()
+    };
+    let big = DragForce::for_run(&osc, std::slice::from_ref(&term), &wave, &long).unwrap();
+    let tab = SimulationConfig {
+        duration: 100.0,
+        ramp: Some(20.0),
+        ..Default::default()
+    };
+    let small = DragForce::for_run(&osc, std::slice::from_ref(&term), &wave, &tab).unwrap();
+    for &t in &[0.0, 7.35, 25.0, 31.7, 99.95] {
+        assert!((big.wave_velocity(0, t) - drag.wave_velocity(0, t)).abs() < 1e-12);
+        assert!((small.wave_velocity(0, t) - drag.wave_velocity(0, t)).abs() < 1e-11);
+    }
     // Ramp: half way through, half the velocity.
     let t = 10.0;
     let uw = -a * w * kz.exp() * (w * t + ph).sin();
