@@ -382,3 +382,167 @@ fn wavebot_force_limited_optimum_matches_wecopttool() {
     assert!(s2.power_mechanical <= s.power_mechanical * (1.0 + 1e-9));
     assert!(s2.power_mechanical > 0.999 * s.power_mechanical);
 }
+
+fn rm3_assembly() -> wec_freq::multibody::Assembly {
+    rm3_assembly_with(|d| d)
+}
+
+fn rm3_assembly_with(
+    edit: impl Fn(wec_hydro::HydroData) -> wec_hydro::HydroData,
+) -> wec_freq::multibody::Assembly {
+    use wec_freq::multibody::{AssemblyBuilder, BodySpec};
+    use wec_hydro::Mode;
+    let d = wec_hydro::wamit::read_wamit(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/rm3/rm3"),
+    )
+    .unwrap();
+    let mut b = AssemblyBuilder::new();
+    let s = b.data_source(edit(d));
+    b.body(BodySpec::new("float", s, 0, &[Mode::Heave]))
+        .body(BodySpec::new("spar", s, 1, &[Mode::Heave]))
+        .coupling(true);
+    b.build().unwrap()
+}
+
+/// Two bodies (RM3 float and spar in heave, WAMIT data with hydrodynamic coupling), one PTO on
+/// their relative heave (3.70): unconstrained, the optimum is the reactive (Thévenin) law of
+/// `Device::optimal_reactive`, whose power `Device::respond` gives; with a 0.5 m relative
+/// stroke limit the limit is active and the optimum beats a grid of feasible linear laws.
+#[test]
+fn rm3_relative_pto_optimum_is_the_thevenin_reactive_law() {
+    use wec_freq::multibody::MultiBody;
+    use wec_hydro::Mode;
+    let a = rm3_assembly();
+    let pto = a
+        .relative_pto("pto", "float", "spar", Mode::Heave, 0.0, 0.0)
+        .unwrap();
+    let mut sys = MultiBody::new(a);
+    sys.ptos.push(pto);
+    let dev = sys.device();
+    let w = std::f64::consts::TAU / 8.0;
+    let sea = WaveComponents::regular(1.25, w, 0.0);
+    let pr = ControlProblem::new(&dev, &sea, &ControlOptions::default()).unwrap();
+    let s = pr.solve().unwrap();
+    let (c, k) = dev.optimal_reactive(w, 0).unwrap();
+    let mut d2 = dev.clone();
+    d2.ptos[0].damping = c;
+    d2.ptos[0].stiffness = k;
+    let r = d2.respond(w, 1.25).unwrap();
+    eprintln!(
+        "RM3 relative PTO: P = {:.6e} W (reactive law {:.6e}), |y| = {:.4} m ({:.4}), {} harmonics",
+        s.power_mechanical,
+        r.power,
+        s.stroke_max[0],
+        r.ptos[0].displacement.norm(),
+        pr.harmonics()
+    );
+    assert!((s.power_mechanical / r.power - 1.0).abs() < 1e-6);
+    // Peak on the 16 N_c grid: sampling error ≤ 1 − cos(π/16N_c).
+    assert!((s.stroke_max[0] / r.ptos[0].displacement.norm() - 1.0).abs() < 1e-4);
+    // Relative stroke limit.
+    let lim = 0.5;
+    let pr2 = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            limits: PtoLimits {
+                max_stroke: Some(lim),
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let s2 = pr2.solve().unwrap();
+    assert!(s2.active.stroke && s2.stroke_max[0] <= lim * (1.0 + 1e-5));
+    let mut best = 0.0f64;
+    for i in 0..=40 {
+        let c = c * 10f64.powf(-1.0 + 3.0 * i as f64 / 40.0);
+        for j in 0..=40 {
+            let kk = k.abs() * (-2.0 + 4.0 * j as f64 / 40.0);
+            let l = pr2
+                .linear_law(LinearLaw {
+                    damping: c,
+                    stiffness: kk,
+                })
+                .unwrap();
+            if l.stroke_max[0] <= lim {
+                best = best.max(l.power_mechanical);
+            }
+        }
+    }
+    eprintln!(
+        "RM3, |y| <= {lim} m: optimal {:.6e} W, best linear law on the grid {best:.6e} W",
+        s2.power_mechanical
+    );
+    assert!(best > 0.0 && s2.power_mechanical >= best * (1.0 - 1e-7));
+}
+
+/// Two PTOs (m = 2), one on each body's heave against the ground, bodies coupled through the
+/// radiation: controlling every DOF, the unconstrained optimum is `⅛ F_eᴴ B⁻¹ F_e`
+/// (`Device::power_max`), which needs the off-diagonal (coupling) blocks of the 2 × 2 G_k.
+/// The RM3 WAMIT damping of float and spar heave is slightly indefinite (eigenvalues 7.1e5 and
+/// −172 kg/s at T = 6 s) and A, B are not exactly symmetric, for which the bound does not
+/// hold; so the identity is checked on the data made symmetric with B raised by 10⁻³ of its
+/// largest entry (a positive-definite damping, coupling kept).
+#[test]
+fn two_ptos_on_all_dofs_reach_the_multi_dof_bound() {
+    use wec_freq::multibody::MultiBody;
+    use wec_hydro::Mode;
+    let a = rm3_assembly_with(|mut d| {
+        for m in d.added_mass.iter_mut() {
+            *m = (&*m + m.transpose()) * 0.5;
+        }
+        for m in d.radiation_damping.iter_mut() {
+            let big = m.amax();
+            *m = (&*m + m.transpose()) * 0.5
+                + nalgebra::DMatrix::<f64>::identity(m.nrows(), m.ncols()) * (1e-3 * big);
+        }
+        d
+    });
+    let p1 = a
+        .ground_pto("float_pto", "float", Mode::Heave, 0.0, 0.0)
+        .unwrap();
+    let p2 = a
+        .ground_pto("spar_pto", "spar", Mode::Heave, 0.0, 0.0)
+        .unwrap();
+    let mut sys = MultiBody::new(a);
+    sys.ptos.push(p1);
+    sys.ptos.push(p2);
+    let dev = sys.device();
+    for t in [6.0, 8.0, 11.0] {
+        let w = std::f64::consts::TAU / t;
+        let sea = WaveComponents::regular(1.0, w, 0.3);
+        let pr = ControlProblem::new(&dev, &sea, &ControlOptions::default()).unwrap();
+        let s = pr.solve().unwrap();
+        let pmax = dev.power_max(w, 1.0).unwrap().unwrap();
+        let b = dev.hydro.radiation_damping(w);
+        eprintln!(
+            "T = {t} s: P = {:.6e} W, P_max = {pmax:.6e} W (B offdiag/diag {:.3})",
+            s.power_mechanical,
+            b[(0, 1)] / b[(0, 0)].min(b[(1, 1)])
+        );
+        assert!((s.power_mechanical / pmax - 1.0).abs() < 1e-6);
+    }
+}
+
+/// Two PTOs on the same DOF (m = 2, n = 1): `H_k` is the rank-one `[[1, 1], [1, 1]]/Z`, the QP
+/// Hessian singular; the optimum is the single-DOF `|F_e|²/8B` (3.37), split between them.
+#[test]
+fn two_ptos_on_one_dof_share_the_single_dof_optimum() {
+    let (h, w) = setup();
+    let mut dev = Device::single(&h, 0.0, 0.0);
+    dev.ptos
+        .push(wec_freq::LinearPto::on_dof("second", 1, 0, 0.0, 0.0));
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let s = ControlProblem::new(&dev, &sea, &ControlOptions::default())
+        .unwrap()
+        .solve()
+        .unwrap();
+    let pmax = dev.power_max(w, 1.0).unwrap().unwrap();
+    assert!(
+        (s.power_mechanical / pmax - 1.0).abs() < 1e-6,
+        "{}",
+        s.power_mechanical
+    );
+}
