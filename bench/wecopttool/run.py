@@ -10,7 +10,8 @@
 2. `cargo run --release -p wec-freq --example wavebot_control` on the same NetCDF file:
    the same 10 harmonics, the force limit at the same 80 points per period, then with
    collocation refinement (the limit holds between the points too).
-3. Prints a Markdown table: mean power, largest force on a fine grid, wall and CPU time per
+   Part 2 of the tutorial too (drive train, generator, electrical power: `--electrical`).
+3. Prints Markdown tables: mean power, largest force on a fine grid, wall and CPU time per
    solve, and the ratios.
 """
 import argparse
@@ -62,6 +63,7 @@ def main():
     nc = out / wot["bem_file"]
     ours = json.loads(sh([str(exe), str(nc), "--repeats", "50"]))
     ours_ref = json.loads(sh([str(exe), str(nc), "--repeats", "50", "--refine"]))
+    ours_el = json.loads(sh([str(exe), str(nc), "--repeats", "50", "--electrical"]))
     runs = wot["runs"]
     w_wall = median([r["wall_s"] for r in runs])
     w_cpu = median([r["cpu_s"] for r in runs])
@@ -79,9 +81,22 @@ def main():
     for name, p, f, wall, cpu, it in rows:
         print(f"| {name} | {p:.6f} | {p / p_w - 1:+.2e} | {f:.2f} | {it} | {wall:.3e} | "
               f"{cpu:.3e} | {w_cpu / cpu:.0f}x |")
+    el = wot["electrical"]["runs"]
+    e_cpu = median([r["cpu_s"] for r in el])
+    e_p = el[-1]["power_w"]
+    print()
+    print("| part 2 (electrical) | mean electrical power [W] | vs WecOptTool | wall per solve [s] | "
+          "CPU per solve [s] | CPU ratio |")
+    print("|---|---|---|---|---|---|")
+    print(f"| WecOptTool 3.3 | {e_p:.6f} | — | {median([r['wall_s'] for r in el]):.3e} | "
+          f"{e_cpu:.3e} | 1x |")
+    print(f"| wec, 80 points | {ours_el['power_w']:.6f} | {ours_el['power_w'] / e_p - 1:+.2e} | "
+          f"{ours_el['mean_wall_s']:.3e} | {ours_el['mean_cpu_s']:.3e} | "
+          f"{e_cpu / ours_el['mean_cpu_s']:.0f}x |")
     if a.json:
         Path(a.json).write_text(json.dumps({"wecopttool": wot, "wec": ours,
-                                            "wec_refined": ours_ref}, indent=1))
+                                            "wec_refined": ours_ref,
+                                            "wec_electrical": ours_el}, indent=1))
 
 
 if __name__ == "__main__":

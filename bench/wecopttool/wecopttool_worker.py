@@ -119,6 +119,46 @@ def main():
         "force_max_n": float(np.max(np.abs(force))),
         "pos_max_m": float(np.max(np.abs(pos))),
     }
+    # Part 2: electrical power with the tutorial's drive train and generator (2-port
+    # impedance), the same 750 N limit on the force on the WEC.
+    omega = bem_data.omega.values
+    gear_ratio, torque_constant = 12.0, 6.7
+    winding_resistance, winding_inductance = 0.5, 0.0
+    drivetrain_inertia, drivetrain_friction, drivetrain_stiffness = 2.0, 1.0, 0.0
+    z_dt = (1j * omega * drivetrain_inertia + drivetrain_friction
+            + 1 / (1j * omega) * drivetrain_stiffness)
+    z_w = winding_resistance + 1j * omega * winding_inductance
+    off = np.sqrt(3.0 / 2.0) * torque_constant * gear_ratio
+    imp = np.array([[-(gear_ratio ** 2) * z_dt, -(off + 0j) * np.ones(omega.shape)],
+                    [-(off + 0j) * np.ones(omega.shape), z_w]])
+    pto2 = wot.pto.PTO(ndof, np.eye(ndof), None, imp, None, ["PTO_Heave_Ex2"])
+
+    def const_f_pto2(wec, x_wec, x_opt, waves):
+        f = pto2.force_on_wec(wec, x_wec, x_opt, waves, nsubsteps)
+        return f_max - jnp.abs(f.flatten())
+
+    wec2 = wot.WEC.from_bem(
+        bem_data,
+        constraints=[{"type": "ineq", "fun": const_f_pto2}],
+        friction=None,
+        f_add={"PTO": pto2.force_on_wec},
+    )
+    runs2 = []
+    for _ in range(max(1, args.repeats // 2)):
+        t0 = time.perf_counter()
+        c0 = time.process_time()
+        res2 = wec2.solve(waves, pto2.average_power, nstate_opt,
+                          optim_options={"maxiter": 200, "disp": False},
+                          scale_x_wec=1e1, scale_x_opt=1e-3, scale_obj=1e-2)
+        runs2.append({"wall_s": time.perf_counter() - t0,
+                      "cpu_s": time.process_time() - c0,
+                      "power_w": float(res2[0].fun), "nit": int(res2[0].nit),
+                      "status": int(res2[0].status)})
+    out["electrical"] = {"gear_ratio": gear_ratio, "torque_constant": torque_constant,
+                         "park_factor": float(np.sqrt(1.5)),
+                         "winding_resistance": winding_resistance,
+                         "drivetrain_inertia": drivetrain_inertia,
+                         "drivetrain_friction": drivetrain_friction, "runs": runs2}
     (args.out / "wecopttool.json").write_text(json.dumps(out, indent=1))
     print(json.dumps(out, indent=1))
 

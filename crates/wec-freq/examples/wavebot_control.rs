@@ -3,20 +3,21 @@
 //!
 //! ```text
 //! cargo run --release -p wec-freq --example wavebot_control -- BEM.nc [--fmax 750]
-//!     [--collocation 80] [--refine] [--repeats 20]
+//!     [--collocation 80] [--refine] [--repeats 20] [--electrical]
 //! ```
 //!
 //! Regular wave 0.3 Hz, amplitude 0.0625 m, phase 30°, 10 harmonics of 0.3 Hz, PTO force
 //! |u| ≤ f_max at `collocation` points per period (default 80 = WecOptTool's 2·nfreq × 4
-//! substeps; no refinement, as WecOptTool). Prints one JSON object: the mean mechanical power
-//! (negative = absorbed, WecOptTool's sign), the largest force between the points, the median
+//! substeps; no refinement, as WecOptTool). `--electrical`: the tutorial's part 2 (drive train,
+//! generator, electrical power). Prints one JSON object: the mean mechanical (or electrical)
+//! power (negative = absorbed, WecOptTool's sign), the largest force between the points, the median
 //! wall time of set-up + solve and of the QP alone, and the mean CPU time per set-up + solve
 //! (Linux: `/proc/thread-self/schedstat`) over the repeats.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use wec_freq::control::{ControlOptions, ControlProblem, PtoLimits};
+use wec_freq::control::{ControlOptions, ControlProblem, DriveTrain, Objective, PtoLimits};
 use wec_freq::Device;
 use wec_hydro::formats::netcdf::read_capytaine_nc;
 use wec_waves::components::WaveComponents;
@@ -34,6 +35,7 @@ fn run() -> Result<(), String> {
     let mut fmax = 750.0;
     let mut colloc = 80usize;
     let mut refine = false;
+    let mut electrical = false;
     let mut repeats = 20usize;
     while let Some(a) = args.next() {
         let mut val = |name: &str| args.next().ok_or(format!("{name} needs a value"));
@@ -50,6 +52,7 @@ fn run() -> Result<(), String> {
                     .map_err(|e| format!("--repeats: {e}"))?
             }
             "--refine" => refine = true,
+            "--electrical" => electrical = true,
             p => path = Some(PathBuf::from(p)),
         }
     }
@@ -61,7 +64,24 @@ fn run() -> Result<(), String> {
     let w = std::f64::consts::TAU * f1;
     let sea = WaveComponents::regular(0.0625, w, 30f64.to_radians());
     let dev = Device::single(&data, 0.0, 0.0);
+    // Tutorial part 2: gear 12 rad/m, torque constant 6.7 N·m/A with the power-invariant Park
+    // factor √(3/2), winding resistance 0.5 Ω, shaft inertia 2 kg·m², friction 1 N·m·s/rad;
+    // electrical power, the force limit on the force on the WEC.
+    let drive = electrical.then(|| DriveTrain {
+        gear_ratio: 12.0,
+        torque_constant: 1.5f64.sqrt() * 6.7,
+        winding_resistance: 0.5,
+        inertia: 2.0,
+        friction: 1.0,
+    });
     let opts = ControlOptions {
+        drive_train: drive,
+        objective: if electrical {
+            Objective::Electrical
+        } else {
+            Objective::Mechanical
+        },
+        force_limit_on_body: true,
         harmonics: Some(10),
         collocation: Some(colloc),
         refine,
@@ -104,8 +124,8 @@ fn run() -> Result<(), String> {
          \"iterations\": {}, \"collocation\": {colloc}, \"refine\": {refine}, \
          \"median_total_s\": {:.6e}, \"median_qp_s\": {:.6e}, \"median_setup_s\": {:.6e}, \"read_s\": {:.6e}, \
          \"mean_wall_s\": {wall_per:.6e}, \"mean_cpu_s\": {}, \"repeats\": {}}}",
-        -s.power_mechanical,
-        s.force_max[0],
+        -s.objective_w,
+        s.force_limited_max[0],
         s.stroke_max[0],
         s.iterations,
         med(&mut total),

@@ -175,6 +175,10 @@ pub struct ControlOptions {
     pub drive_train: Option<DriveTrain>,
     /// Objective.
     pub objective: Objective,
+    /// Where the force limit applies when there is a drive train: `false` (default) on the
+    /// generator force `u_g`, `true` on the force on the body `u_g − N²J ÿ − N²b ẏ` (as
+    /// WecOptTool's `force_on_wec`). The same without a drive train.
+    pub force_limit_on_body: bool,
     /// Refine the collocation: after each solve, add the points of a 16 N_c grid where a
     /// limit is exceeded by more than 10⁻⁶ of it and solve again (at most 20 rounds), so the
     /// limits hold between the collocation points too. `false`: limits at the N_c points only
@@ -191,6 +195,7 @@ impl Default for ControlOptions {
             limits: PtoLimits::default(),
             drive_train: None,
             objective: Objective::Mechanical,
+            force_limit_on_body: false,
             refine: true,
         }
     }
@@ -230,6 +235,9 @@ pub struct ControlSolution {
     pub objective_w: f64,
     /// Largest |force| per PTO over the period (fine grid of 16 N_c points) [N].
     pub force_max: Vec<f64>,
+    /// Largest |force| per PTO where the force limit applies (the generator force, or the
+    /// force on the body with [`ControlOptions::force_limit_on_body`]) [N].
+    pub force_limited_max: Vec<f64>,
     /// Largest |stroke| per PTO [m].
     pub stroke_max: Vec<f64>,
     /// Largest |stroke velocity| per PTO [m/s].
@@ -316,6 +324,8 @@ pub struct ControlProblem {
     limits: PtoLimits,
     alpha: f64,
     friction: f64,
+    inertia: f64,
+    force_on_body: bool,
     objective: Objective,
     fundamental: f64,
     /// Per-harmonic Hermitian G_k (clipped).
@@ -473,6 +483,8 @@ impl ControlProblem {
                 Objective::Mechanical => 0.0,
             },
             friction: n2 * dt.friction,
+            inertia: n2 * dt.inertia,
+            force_on_body: options.force_limit_on_body,
             objective: options.objective,
             fundamental: w0,
             g,
@@ -495,6 +507,31 @@ impl ControlProblem {
                         row.iter().zip(amp).map(|(e, a)| (a[p] * e).re).sum()
                     })
                     .collect()
+            })
+            .collect()
+    }
+
+    /// The limited force at harmonic k as an affine map of the generator force:
+    /// `U_lim = D_k U_g + c_k`; on the body `D_k = I + z_k H_k`, `c_k = z_k Y_oc,k` with
+    /// `z_k = ω_k² N²J − iω_k N²b`; on the generator `D = I`, `c = 0`.
+    fn limited_force_map(&self, k: usize) -> (DMatrix<Complex64>, DVector<Complex64>) {
+        let m = self.n_ptos();
+        let eye = DMatrix::<Complex64>::identity(m, m);
+        if !self.force_on_body {
+            return (eye, DVector::zeros(m));
+        }
+        let w = self.omega[k];
+        let z = Complex64::new(w * w * self.inertia, -w * self.friction);
+        (eye + &self.h[k] * z, &self.y_oc[k] * z)
+    }
+
+    fn limited_force(&self, force: &[DVector<Complex64>]) -> Vec<DVector<Complex64>> {
+        force
+            .iter()
+            .enumerate()
+            .map(|(k, u)| {
+                let (d, c) = self.limited_force_map(k);
+                d * u + c
             })
             .collect()
     }
@@ -596,6 +633,7 @@ impl ControlProblem {
             power_electrical: p_elec,
             objective_w,
             force_max: vec![],
+            force_limited_max: vec![],
             stroke_max: vec![],
             velocity_max: vec![],
             displacement_max: vec![],
@@ -611,6 +649,8 @@ impl ControlProblem {
             .collect();
         let fine = &self.fine_phase;
         sol.force_max = abs_max(&self.table_series(&sol.force, fine));
+        let lim_force = self.limited_force(&sol.force);
+        sol.force_limited_max = abs_max(&self.table_series(&lim_force, fine));
         sol.stroke_max = abs_max(&self.table_series(&sol.stroke, fine));
         sol.velocity_max = abs_max(&self.table_series(&vel, fine));
         sol.displacement_max = abs_max(&self.table_series(&sol.displacement, fine));
@@ -619,7 +659,7 @@ impl ControlProblem {
             lim.is_some_and(|l| v.iter().any(|&x| x >= l * (1.0 - 1e-5)))
         };
         sol.active = ActiveConstraints {
-            force: hit(self.limits.max_force, &sol.force_max),
+            force: hit(self.limits.max_force, &sol.force_limited_max),
             stroke: hit(self.limits.max_stroke, &sol.stroke_max),
             velocity: hit(self.limits.max_velocity, &sol.velocity_max),
         };
@@ -670,8 +710,9 @@ impl ControlProblem {
             .map(|(y, &w)| y * Complex64::new(0.0, w))
             .collect();
         let mut out = Vec::new();
+        let lim_force = self.limited_force(&s.force);
         for (lim, amp) in [
-            (self.limits.max_force, &s.force),
+            (self.limits.max_force, &lim_force),
             (self.limits.max_stroke, &s.stroke),
             (self.limits.max_velocity, &vel),
         ] {
@@ -724,9 +765,10 @@ impl ControlProblem {
         FreqError::Infeasible {
             constraints: list.join(" and "),
             detail: format!(
-                "with zero PTO force the largest stroke is {:.4} m; the excitation needs more \
-                 force than allowed to hold the motion within the limits",
-                free.stroke_max.iter().fold(0.0f64, |a, &b| a.max(b))
+                "with zero PTO force the largest stroke is {:.4} m and velocity {:.4} m/s; \
+                 holding the motion within the limits needs more force than allowed",
+                free.stroke_max.iter().fold(0.0f64, |a, &b| a.max(b)),
+                free.velocity_max.iter().fold(0.0f64, |a, &b| a.max(b))
             ),
         }
     }
@@ -798,6 +840,7 @@ impl ControlProblem {
         // Constraints at collocation points.
         let mut tc = fine_times(self.fundamental, self.collocation);
         tc.extend_from_slice(extra);
+        let maps: Vec<_> = (0..nh).map(|k| self.limited_force_map(k)).collect();
         let mut rows: Vec<Vec<f64>> = Vec::new();
         let mut b: Vec<f64> = Vec::new();
         let mut push_pair = |row: Vec<f64>, c0: f64, lim: f64, rows: &mut Vec<Vec<f64>>| {
@@ -813,14 +856,19 @@ impl ControlProblem {
                 if kinds[0] {
                     let lim = self.limits.max_force.unwrap();
                     let mut row = vec![0.0; nv];
-                    for k in 0..nh {
+                    let mut c0 = 0.0;
+                    for (k, (d, c)) in maps.iter().enumerate() {
                         let ph = Complex64::from_polar(1.0, self.omega[k] * t);
                         let o = 2 * m * k;
-                        // u = Re(U e^{iωt}) = Re U cos − Im U sin.
-                        row[o + p] = ph.re * fscale;
-                        row[o + m + p] = -ph.im * fscale;
+                        // u = Re(U e^{iωt}) = Re U cos − Im U sin, U = D U_g + c.
+                        c0 += (c[p] * ph).re;
+                        for j in 0..m {
+                            let dp = d[(p, j)] * ph;
+                            row[o + j] = dp.re * fscale;
+                            row[o + m + j] = -dp.im * fscale;
+                        }
                     }
-                    push_pair(row, 0.0, lim, &mut rows);
+                    push_pair(row, c0, lim, &mut rows);
                 }
                 for (kind, lim, deriv) in [
                     (kinds[1], self.limits.max_stroke, false),
@@ -912,7 +960,7 @@ impl ControlProblem {
         let ok = |lim: Option<f64>, v: &[f64]| {
             lim.is_none_or(|l| v.iter().all(|&x| x <= l * (1.0 + slack)))
         };
-        ok(self.limits.max_force, &s.force_max)
+        ok(self.limits.max_force, &s.force_limited_max)
             && ok(self.limits.max_stroke, &s.stroke_max)
             && ok(self.limits.max_velocity, &s.velocity_max)
     }

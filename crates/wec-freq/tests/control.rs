@@ -373,7 +373,7 @@ fn wavebot_force_limited_optimum_matches_wecopttool() {
         &sea,
         &ControlOptions {
             refine: true,
-            ..opts
+            ..opts.clone()
         },
     )
     .unwrap();
@@ -381,6 +381,34 @@ fn wavebot_force_limited_optimum_matches_wecopttool() {
     assert!(s2.force_max[0] <= 750.0 * (1.0 + 1e-5));
     assert!(s2.power_mechanical <= s.power_mechanical * (1.0 + 1e-9));
     assert!(s2.power_mechanical > 0.999 * s.power_mechanical);
+    // Part 2: electrical power through the tutorial's drive train and generator (gear
+    // 12 rad/m, k_t = √(3/2)·6.7 N·m/A with the power-invariant Park factor, R = 0.5 Ω,
+    // J = 2 kg·m², b = 1 N·m·s/rad), the 750 N limit on the force on the WEC.
+    // WecOptTool 3.3: −28.004063940 W (SLSQP, ftol 1e-6).
+    let pr3 = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            drive_train: Some(DriveTrain {
+                gear_ratio: 12.0,
+                torque_constant: 1.5f64.sqrt() * 6.7,
+                winding_resistance: 0.5,
+                inertia: 2.0,
+                friction: 1.0,
+            }),
+            objective: Objective::Electrical,
+            force_limit_on_body: true,
+            ..opts
+        },
+    )
+    .unwrap();
+    let s3 = pr3.solve().unwrap();
+    eprintln!(
+        "WaveBot electrical: {:.9} W (WecOptTool 28.004063940), mechanical {:.6} W",
+        s3.power_electrical, s3.power_mechanical
+    );
+    assert!((s3.power_electrical / 28.004063939604507 - 1.0).abs() < 1e-5);
+    assert!(s3.active.force && s3.power_electrical < s3.power_mechanical);
 }
 
 fn rm3_assembly() -> wec_freq::multibody::Assembly {
@@ -545,4 +573,47 @@ fn two_ptos_on_one_dof_share_the_single_dof_optimum() {
         "{}",
         s.power_mechanical
     );
+}
+
+/// Drive-train friction b and inertia J (gear N): the generator sees the body plus the
+/// reflected damping `b' = N²b` and mass `N²J`. Unconstrained, the mechanical power into the
+/// generator is `|F_e|²/(8(B + b'))` whatever J (the reactive force cancels it), the body
+/// moves at `|V| = |F_e|/(2(B + b'))`, and the power absorbed from the waves adds the friction
+/// loss `½ b' |V|²` — closed forms checked here.
+#[test]
+fn drive_train_friction_and_inertia_match_closed_forms() {
+    let (h, w) = setup();
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let dt = DriveTrain {
+        gear_ratio: 20.0,
+        torque_constant: 6.0,
+        winding_resistance: 0.0,
+        inertia: 50.0,
+        friction: 20.0,
+    };
+    let bf = 400.0 * 20.0;
+    let dev = Device::single(&h, 0.0, 0.0);
+    let s = ControlProblem::new(
+        &dev,
+        &sea,
+        &ControlOptions {
+            drive_train: Some(dt),
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .solve()
+    .unwrap();
+    let b = h.radiation_damping(w)[(0, 0)];
+    let fe = h.excitation(w, 0.0)[0].norm();
+    let p_gen = fe * fe / (8.0 * (b + bf));
+    let v = fe / (2.0 * (b + bf));
+    let p_abs = p_gen + 0.5 * bf * v * v;
+    eprintln!(
+        "friction b' = {bf}: P_gen = {:.6e} ({p_gen:.6e}), P_abs = {:.6e} ({p_abs:.6e})",
+        s.power_mechanical, s.power_absorbed
+    );
+    assert!((s.power_mechanical / p_gen - 1.0).abs() < 1e-6);
+    assert!((s.power_absorbed / p_abs - 1.0).abs() < 1e-6);
+    assert!((s.stroke[0][0].norm() * w / v - 1.0).abs() < 1e-5);
 }
