@@ -617,3 +617,37 @@ fn drive_train_friction_and_inertia_match_closed_forms() {
     assert!((s.power_absorbed / p_abs - 1.0).abs() < 1e-6);
     assert!((s.stroke[0][0].norm() * w / v - 1.0).abs() < 1e-5);
 }
+
+/// A velocity limit of 0.5 m/s (free-floating peak ≈ 0.71 m/s, reactive optimum ≈ 5 m/s):
+/// active, held on the fine grid, at least the single-harmonic bound `½|F_e|V − ½BV²` (velocity
+/// in phase with the excitation at amplitude V), below P_max, and at least the best feasible
+/// linear law.
+#[test]
+fn velocity_limit_is_active_and_beats_the_single_harmonic_bound() {
+    let (h, w) = setup();
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let vlim = 0.5;
+    let pr = problem(
+        &h,
+        &sea,
+        PtoLimits {
+            max_velocity: Some(vlim),
+            ..Default::default()
+        },
+    );
+    let s = pr.solve().unwrap();
+    let fe = h.excitation(w, 0.0)[0].norm();
+    let b = h.radiation_damping(w)[(0, 0)];
+    let p1 = 0.5 * fe * vlim - 0.5 * b * vlim * vlim;
+    let pi = pr.best_pi().unwrap();
+    eprintln!(
+        "velocity 0.5 m/s: optimal {:.6e} W, single-harmonic bound {p1:.6e} W, best PI {:.6e} W, \
+         max |v| {:.6}",
+        s.power_mechanical, pi.solution.power_mechanical, s.velocity_max[0]
+    );
+    assert!(s.active.velocity && !s.active.stroke);
+    assert!(s.velocity_max[0] <= vlim * (1.0 + 1e-5));
+    assert!(s.power_mechanical >= p1 * (1.0 - 1e-6));
+    assert!(s.power_mechanical < pr.unconstrained_power());
+    assert!(s.power_mechanical >= pi.solution.power_mechanical * (1.0 - 1e-7));
+}
