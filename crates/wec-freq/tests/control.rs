@@ -651,3 +651,79 @@ fn velocity_limit_is_active_and_beats_the_single_harmonic_bound() {
     assert!(s.power_mechanical < pr.unconstrained_power());
     assert!(s.power_mechanical >= pi.solution.power_mechanical * (1.0 - 1e-7));
 }
+
+/// Bad settings name the field and the allowed range; calm water gives zero power, no error.
+#[test]
+fn bad_settings_name_the_field_and_calm_water_gives_zero() {
+    let (h, w) = setup();
+    let dev = Device::single(&h, 0.0, 0.0);
+    let sea = WaveComponents::regular(1.0, 3.0 * w, 0.0);
+    let err = |o: ControlOptions, sea: &WaveComponents| {
+        ControlProblem::new(&dev, sea, &o)
+            .err()
+            .unwrap()
+            .to_string()
+    };
+    // The wave is the 3rd harmonic of the fundamental w: 2 harmonics are too few.
+    let e = err(
+        ControlOptions {
+            fundamental: Some(w),
+            harmonics: Some(2),
+            ..Default::default()
+        },
+        &sea,
+    );
+    assert!(e.contains("harmonics") && e.contains(">= 3"), "{e}");
+    let e = err(
+        ControlOptions {
+            harmonics: Some(10),
+            collocation: Some(12),
+            ..Default::default()
+        },
+        &sea,
+    );
+    assert!(e.contains("collocation") && e.contains("21"), "{e}");
+    let e = err(
+        ControlOptions {
+            fundamental: Some(-1.0),
+            ..Default::default()
+        },
+        &sea,
+    );
+    assert!(e.contains("fundamental"), "{e}");
+    // Tabulated data: harmonics beyond the last frequency are refused.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/wavebot_bem.nc");
+    let data = wec_hydro::formats::netcdf::read_capytaine_nc(&path).unwrap();
+    let wb = Device::single(&data, 0.0, 0.0);
+    let wsea = WaveComponents::regular(0.0625, std::f64::consts::TAU * 0.3, 0.0);
+    let e = ControlProblem::new(
+        &wb,
+        &wsea,
+        &ControlOptions {
+            harmonics: Some(11),
+            ..Default::default()
+        },
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("outside the hydrodynamic data"), "{e}");
+    // Calm water.
+    let calm = WaveComponents::regular(0.0, w, 0.0);
+    let s = ControlProblem::new(
+        &dev,
+        &calm,
+        &ControlOptions {
+            limits: PtoLimits {
+                max_force: Some(1e3),
+                max_stroke: Some(0.1),
+                ..Default::default()
+            },
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .solve()
+    .unwrap();
+    assert!(s.power_mechanical.abs() < 1e-6 && s.stroke_max[0] < 1e-9);
+}
