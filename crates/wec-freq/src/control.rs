@@ -1,5 +1,5 @@
-//! Pseudo-spectral optimal control with force, stroke and velocity limits (MODEL.md §2, §6;
-//! issue 16), and structured (damping, PI) controllers under the same limits.
+//! Pseudo-spectral optimal control with force, stroke and velocity limits (MODEL.md §12, on
+//! §2, §6; issue 16), and structured (damping, PI) controllers under the same limits.
 //!
 //! # Formulation
 //!
