@@ -44,6 +44,8 @@ enum Command {
     Time(cmd::time::TimeArgs),
     /// Boundary-element solver: added mass, damping and excitation of any floating body.
     Bem(cmd::bem::BemArgs),
+    /// Convert hydrodynamic data between formats (WAMIT, NEMOH, AQWA, Capytaine .nc, JSON → JSON, WAMIT, .nc).
+    Convert(cmd::convert::ConvertArgs),
 }
 
 fn main() -> ExitCode {
@@ -63,6 +65,7 @@ fn main() -> ExitCode {
         Command::Run(a) => cmd::run::run(a),
         Command::Time(a) => cmd::time::run(a),
         Command::Bem(a) => cmd::bem::run(a),
+        Command::Convert(a) => cmd::convert::run(a),
     };
     match result {
         Ok(report) => {

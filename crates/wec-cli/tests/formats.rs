@@ -61,3 +61,147 @@ fn unreadable_hydro_files_exit_2_naming_the_file() {
         "none",
     );
 }
+
+fn shape(v: &serde_json::Value) -> Vec<usize> {
+    let mut s = Vec::new();
+    let mut x = v;
+    while let Some(a) = x.as_array() {
+        s.push(a.len());
+        match a.first() {
+            Some(f) => x = f,
+            None => break,
+        }
+    }
+    s
+}
+
+#[test]
+fn hydro_show_contract() {
+    for (p, format, nw, nb) in [
+        ("cylinder/wamit/cyl.out", "wamit", 525, 1),
+        ("cylinder/nemoh-v2.3", "nemoh", 525, 1),
+        ("cylinder/aqwa/cylinder.AH1", "aqwa", 50, 2),
+        ("capytaine/cylinder_netcdf4.nc", "nc", 8, 2),
+    ] {
+        let f = data(p);
+        let v = json_of(&["hydro", "show", f.as_str(), "--json"]);
+        assert_eq!(v["format"], format, "{p}");
+        assert_eq!(v["bodies"].as_array().unwrap().len(), 1, "{p}");
+        assert_eq!(v["dofs"].as_array().unwrap().len(), 6, "{p}");
+        assert_eq!(v["dofs"][2]["mode"], "heave", "{p}");
+        assert_eq!(shape(&v["omega"]), vec![nw], "{p}");
+        assert_eq!(shape(&v["headings"]), vec![nb], "{p}");
+        assert_eq!(shape(&v["added_mass"]), vec![nw, 6, 6], "{p}");
+        assert_eq!(shape(&v["radiation_damping"]), vec![nw, 6, 6], "{p}");
+        assert_eq!(shape(&v["excitation_re"]), vec![nb, nw, 6], "{p}");
+        assert_eq!(shape(&v["excitation_im"]), vec![nb, nw, 6], "{p}");
+        assert!(v["density"].as_f64().unwrap() >= 1000.0, "{p}");
+        assert!(v["depth"].is_number() || v["depth"] == "infinite", "{p}");
+        assert!(v["checks"]["haskind"].is_object(), "{p}");
+        assert!(
+            v["checks"]["refusals"].as_array().unwrap().is_empty(),
+            "{p}"
+        );
+    }
+}
+
+fn tmpdir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("wec-convert-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn flat(v: &serde_json::Value, out: &mut Vec<f64>) {
+    match v {
+        serde_json::Value::Array(a) => a.iter().for_each(|x| flat(x, out)),
+        serde_json::Value::Number(n) => out.push(n.as_f64().unwrap()),
+        _ => {}
+    }
+}
+
+fn worst_rel(a: &serde_json::Value, b: &serde_json::Value) -> f64 {
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    flat(a, &mut x);
+    flat(b, &mut y);
+    assert_eq!(x.len(), y.len());
+    let sc = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    x.iter()
+        .zip(&y)
+        .map(|(p, q)| (p - q).abs() / sc)
+        .fold(0.0, f64::max)
+}
+
+/// `wec bem` → JSON → WAMIT and NetCDF → back: the same numbers to each file's precision
+/// (WAMIT's 7 digits; NetCDF's float64 exactly).
+#[test]
+fn bem_output_round_trips_through_every_writer() {
+    let dir = tmpdir("rt");
+    let json = dir.join("hemi.json");
+    let j = json.to_str().unwrap();
+    json_of(&[
+        "bem",
+        "--body",
+        "hemisphere",
+        "--radius",
+        "2",
+        "--omega",
+        "0.8,1.2,1.6,2.0",
+        "--out",
+        j,
+        "--json",
+    ]);
+    let orig = json_of(&["hydro", "show", j, "--json"]);
+    for (out, tol) in [("hemi.out", 1e-6), ("hemi.nc", 1e-15)] {
+        let o = dir.join(out);
+        let o = o.to_str().unwrap();
+        let density = orig["density"].as_f64().unwrap().to_string();
+        let c = json_of(&["convert", j, o, "--json"]);
+        assert!(!c["written"].as_array().unwrap().is_empty());
+        let back = json_of(&["hydro", "show", o, "--density", &density, "--json"]);
+        for key in [
+            "omega",
+            "added_mass",
+            "radiation_damping",
+            "excitation_re",
+            "excitation_im",
+            "hydrostatic_stiffness",
+        ] {
+            let r = worst_rel(&back[key], &orig[key]);
+            assert!(r < tol, "{out}: {key} differs by {r}");
+        }
+    }
+    for ext in ["1", "3", "hst", "mmx", "out"] {
+        assert!(dir.join(format!("hemi.{ext}")).is_file(), "hemi.{ext}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn convert_writes_nothing_on_failure() {
+    let dir = tmpdir("fail");
+    let out = dir.join("x.json");
+    let o = out.to_str().unwrap();
+    let missing = data("cylinder/nowhere.AH1");
+    assert_error(&["convert", missing.as_str(), o], "nowhere");
+    let nemoh = data("cylinder/nemoh-v2.3");
+    assert_error(&["convert", nemoh.as_str(), o, "--to", "nemoh"], "--to");
+    assert_error(
+        &[
+            "convert",
+            nemoh.as_str(),
+            dir.join("x.txt").to_str().unwrap(),
+        ],
+        "--to",
+    );
+    assert!(
+        std::fs::read_dir(&dir).unwrap().next().is_none(),
+        "nothing written"
+    );
+    // And a real conversion, NEMOH → JSON, keeps the values.
+    json_of(&["convert", nemoh.as_str(), o, "--json"]);
+    let a = json_of(&["hydro", "show", o, "--json"]);
+    let b = json_of(&["hydro", "show", nemoh.as_str(), "--json"]);
+    assert_eq!(worst_rel(&a["added_mass"], &b["added_mass"]), 0.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}

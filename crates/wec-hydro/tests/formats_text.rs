@@ -299,3 +299,88 @@ fn real_files_pass_the_import_checks_with_warnings_only() {
         assert!(h["per_dof"]["heave"].as_f64().unwrap() < 0.5, "{p}: {h}");
     }
 }
+
+/// Largest |x − y| / scale over paired values, scale = the largest |y| of the set.
+fn worst_rel(x: &[f64], y: &[f64]) -> f64 {
+    let sc = y.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(1e-300);
+    x.iter()
+        .zip(y)
+        .map(|(a, b)| (a - b).abs() / sc)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn wamit_writer_round_trip_to_the_files_precision() {
+    // NEMOH 3.0.2 data (6 DOFs, no A(∞)) and AQWA (ρ = 1025, A(0), A(∞), two headings):
+    // write WAMIT .1/.3/.hst/.mmx/.out, read back with the same ρ. WAMIT prints 7
+    // significant digits (half an ulp: 5e-7 relative); B = B̄ρω also carries the rounding of
+    // the printed period, so B agrees to 1e-6 of the table's largest value, the rest to 5e-7.
+    let tmp = std::env::temp_dir().join(format!("wec-wamit-write-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    for p in ["cylinder/nemoh-v3.0.2", "cylinder/aqwa/cylinder.AH1"] {
+        let d = load(p);
+        let prefix = tmp.join("cyl");
+        wec_hydro::formats::write(&d, &prefix.with_extension("out"), Format::Wamit).unwrap();
+        let opts = ReadOptions {
+            density: Some(d.density),
+            gravity: Some(d.gravity),
+            ..Default::default()
+        };
+        let back =
+            wec_hydro::formats::read_unchecked(&prefix.with_extension("out"), &opts).unwrap();
+        assert_eq!(back.n(), d.n());
+        assert_eq!(back.headings.len(), d.headings.len());
+        assert_eq!(back.depth, d.depth);
+        let w = worst_rel(&back.omega, &d.omega);
+        assert!(w < 5e-7, "{p}: omega {w}");
+        let flat = |m: &[nalgebra::DMatrix<f64>]| {
+            m.iter().flat_map(|x| x.iter().copied()).collect::<Vec<_>>()
+        };
+        for (name, x, y) in [
+            ("A", flat(&back.added_mass), flat(&d.added_mass)),
+            (
+                "B",
+                flat(&back.radiation_damping),
+                flat(&d.radiation_damping),
+            ),
+            (
+                "C",
+                back.hydrostatic_stiffness.iter().copied().collect(),
+                d.hydrostatic_stiffness.iter().copied().collect(),
+            ),
+            (
+                "M",
+                back.mass.iter().copied().collect(),
+                d.mass.iter().copied().collect(),
+            ),
+        ] {
+            let r = worst_rel(&x, &y);
+            let tol = if name == "B" { 1e-6 } else { 5e-7 };
+            assert!(r < tol, "{p}: {name} round trip {r}");
+        }
+        let ex = |d: &HydroData| {
+            d.excitation
+                .iter()
+                .flatten()
+                .flat_map(|v| v.iter().flat_map(|c| [c.re, c.im]))
+                .collect::<Vec<_>>()
+        };
+        let r = worst_rel(&ex(&back), &ex(&d));
+        assert!(r < 5e-7, "{p}: excitation round trip {r}");
+        assert_eq!(
+            back.added_mass_infinite.is_some(),
+            d.added_mass_infinite.is_some()
+        );
+        if let (Some(a), Some(b)) = (&back.added_mass_infinite, &d.added_mass_infinite) {
+            let r = worst_rel(
+                &a.iter().copied().collect::<Vec<_>>(),
+                &b.iter().copied().collect::<Vec<_>>(),
+            );
+            assert!(r < 5e-7, "{p}: A(inf) {r}");
+        }
+        assert_eq!(back.bodies[0].name, d.bodies[0].name);
+        let v = (back.bodies[0].volume.unwrap() / d.bodies[0].volume.unwrap() - 1.0).abs();
+        assert!(v < 1e-5, "{p}: volume {v}");
+    }
+    std::fs::remove_dir_all(&tmp).unwrap();
+}

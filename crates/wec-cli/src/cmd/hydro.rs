@@ -14,6 +14,20 @@ use crate::util::{positive, positive_list};
 pub enum HydroCommand {
     /// The analytic heaving hemisphere in deep water (Hulme; chapter Table 3.1, MODEL.md §3).
     Hemisphere(HemisphereArgs),
+    /// What a hydrodynamic data file holds (any readable format: HydroData JSON, WAMIT,
+    /// NEMOH, AQWA, Capytaine .nc) and the checks on import, in SI units and this project's
+    /// convention (exp(+iωt), phases relative to the elevation at the origin).
+    Show(ShowArgs),
+}
+
+/// Arguments of `wec hydro show`.
+#[derive(Args, Debug)]
+pub struct ShowArgs {
+    /// The file (WAMIT: `.out`, `.1` or the prefix; NEMOH: the directory or `Nemoh.cal`).
+    pub file: std::path::PathBuf,
+    /// Water density ρ [kg/m³] of a WAMIT file (WAMIT files carry none; default 1000).
+    #[arg(long, allow_hyphen_values = true)]
+    pub density: Option<f64>,
 }
 
 /// Arguments of `wec hydro hemisphere`.
@@ -44,7 +58,80 @@ pub struct HemisphereArgs {
 pub fn run(cmd: &HydroCommand) -> Result<Report> {
     match cmd {
         HydroCommand::Hemisphere(a) => hemisphere(a),
+        HydroCommand::Show(a) => show(a),
     }
+}
+
+fn show(a: &ShowArgs) -> Result<Report> {
+    use wec_hydro::formats::{detect, read_checked, ReadOptions};
+    if let Some(r) = a.density {
+        positive("--density", r)?;
+    }
+    let format = detect(&a.file)?;
+    // Show reads even data the checks would refuse, and reports why.
+    let opts = ReadOptions {
+        density: a.density,
+        force: true,
+        ..Default::default()
+    };
+    let (d, checks) = read_checked(&a.file, &opts)?;
+    let mut v = wec_hydro::io::to_json_value(&d)?;
+    let names: Vec<String> = d.bodies.iter().map(|b| b.name.clone()).collect();
+    if let serde_json::Value::Object(m) = &mut v {
+        let info = m.remove("bodies");
+        m.remove("version");
+        m.insert("format".into(), json!(format.name()));
+        m.insert("bodies".into(), json!(names));
+        m.insert("body_info".into(), info.unwrap_or(json!(null)));
+        m.insert("checks".into(), checks.to_json());
+    }
+    let labels: Vec<String> = d
+        .dofs
+        .iter()
+        .map(|&x| wec_hydro::dof::dof_label(&d.bodies, x))
+        .collect();
+    let (w0, w1) = d.omega_range();
+    let mut text = format!(
+        "{} ({})\n  source: {}\n  bodies: {}\n  DOFs ({}): {}\n  omega: {} frequencies, {:.6} … {:.6} rad/s (T {:.3} … {:.3} s)\n  headings [deg]: {}\n  depth: {}\n  density: {} kg/m^3, gravity: {} m/s^2\n  A(inf): {}, A(0): {}\n",
+        a.file.display(),
+        format,
+        d.source,
+        names.join(", "),
+        d.n(),
+        labels.join(", "),
+        d.omega.len(),
+        w0,
+        w1,
+        std::f64::consts::TAU / w1,
+        std::f64::consts::TAU / w0,
+        d.headings
+            .iter()
+            .map(|b| format!("{:.3}", b.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(", "),
+        match d.depth {
+            wec_waves::Depth::Infinite => "infinite".to_string(),
+            wec_waves::Depth::Finite(h) => format!("{h} m"),
+        },
+        d.density,
+        d.gravity,
+        if d.added_mass_infinite.is_some() { "yes" } else { "no" },
+        if d.added_mass_zero.is_some() { "yes" } else { "no" },
+    );
+    if checks.refusals.is_empty() {
+        text.push_str("  checks: usable\n");
+    } else {
+        for r in &checks.refusals {
+            text.push_str(&format!(
+                "  UNUSABLE (commands refuse it without --force): {r}\n"
+            ));
+        }
+    }
+    let mut r = Report::new(v, text);
+    for w in &checks.warnings {
+        r.warn(w.clone());
+    }
+    Ok(r)
 }
 
 fn hemisphere(a: &HemisphereArgs) -> Result<Report> {

@@ -2,6 +2,7 @@
 
 pub mod bem;
 pub mod common;
+pub mod convert;
 pub mod figures;
 pub mod freq;
 pub mod hydraulic;

@@ -313,6 +313,48 @@ pub fn read(path: &Path, opts: &ReadOptions) -> Result<HydroData, HydroError> {
     read_checked(path, opts).map(|(d, _)| d)
 }
 
+/// The files that [`write`] would write for `data` at `path` in `format`, as (path, bytes):
+/// one file, or WAMIT's five (`prefix.1 .3 .hst .mmx .out`). For callers with their own
+/// all-or-nothing file handling (the CLI).
+pub fn encode(
+    data: &HydroData,
+    path: &Path,
+    format: Format,
+) -> Result<Vec<(PathBuf, Vec<u8>)>, HydroError> {
+    match format {
+        Format::HydroJson => {
+            let v = crate::io::to_json_value(data)?;
+            let mut s = serde_json::to_string(&v)
+                .map_err(|e| HydroError::Invalid(format!("serialisation: {e}")))?;
+            s.push('\n');
+            Ok(vec![(path.to_path_buf(), s.into_bytes())])
+        }
+        Format::Wamit => {
+            let prefix = wamit_prefix(path);
+            let name = prefix
+                .file_name()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "wec".into());
+            let texts = wamit_writer::wamit_texts(data, &name)?;
+            Ok(["1", "3", "hst", "mmx", "out"]
+                .iter()
+                .zip(texts)
+                .map(|(e, t)| (with_ext(&prefix, e), t.into_bytes()))
+                .collect())
+        }
+        Format::CapytaineNetcdf => Ok(vec![(
+            path.to_path_buf(),
+            netcdf::capytaine_nc_bytes(data)?,
+        )]),
+        Format::BemioH5 => Err(not_built(path, format)),
+        Format::Nemoh | Format::Aqwa => Err(HydroError::Parse {
+            file: path.display().to_string(),
+            line: 0,
+            message: format!("writing {format} is not supported; writable: json, wamit, nc, h5"),
+        }),
+    }
+}
+
 /// Write `data` to `path` in `format`. Each file is written to a temporary file in the same
 /// directory and renamed into place, so no reader sees a half-written file; for WAMIT's
 /// three files, nothing is renamed until all three are written.
