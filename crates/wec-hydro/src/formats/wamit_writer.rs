@@ -123,14 +123,14 @@ pub fn wamit_texts(data: &HydroData, name: &str) -> Result<[String; 5], HydroErr
     for &f in &order {
         let per = tau / data.omega[f];
         for (h, beta) in data.headings.iter().enumerate() {
-            for i in 0..n {
+            for (i, &mode) in modes.iter().enumerate() {
                 let x = data.excitation[h][f][i] / (rho * g);
                 let _ = writeln!(
                     three,
                     " {} {} {:5} {} {} {} {}",
                     e(per),
                     e(beta.to_degrees()),
-                    modes[i],
+                    mode,
                     e(x.norm()),
                     e(x.arg().to_degrees()),
                     e(x.re),
@@ -365,12 +365,12 @@ pub fn wamit_texts(data: &HydroData, name: &str) -> Result<[String; 5], HydroErr
                 "  Wave Heading (deg) : {:12.6}\n\n     I     Mod[Xh(I)]     Pha[Xh(I)]\n",
                 beta.to_degrees()
             );
-            for i in 0..n {
+            for (i, &mode) in modes.iter().enumerate() {
                 let x = data.excitation[h][f][i] / (rho * g);
                 let _ = writeln!(
                     out,
                     " {:5}   {}   {:12.4}",
-                    modes[i],
+                    mode,
                     e(x.norm()),
                     x.arg().to_degrees()
                 );
