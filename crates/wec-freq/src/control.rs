@@ -47,8 +47,11 @@
 //! primal infeasibility the constraint kinds are re-solved in subsets to name the smallest
 //! combination that cannot be met ([`FreqError::Infeasible`]).
 //!
+//! Quadratic drag on the body velocity enters through an energy-equivalent linear damper
+//! iterated to a fixed point around the optimal motion ([`solve_with_drag`]).
+//!
 //! Not modelled here: a mean (zero-frequency) force or offset, instantaneous-power limits
-//! (bilinear, non-convex) and non-linear hydrodynamics.
+//! (bilinear, non-convex), drag on the relative wave velocity and other non-linear terms.
 
 // Dense small-matrix loops read best with explicit indices.
 #![allow(clippy::needless_range_loop)]
@@ -1155,4 +1158,95 @@ fn rows_to_csc(rows: &[Vec<f64>], n: usize) -> CscMatrix<f64> {
         colptr.push(rowval.len());
     }
     CscMatrix::new(rows.len(), n, colptr, rowval, nzval)
+}
+
+/// Result of [`solve_with_drag`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct DragControl {
+    /// The optimal control of the linearised system.
+    pub solution: ControlSolution,
+    /// Equivalent linear damping of each drag term on its relative velocity, `B_eq` [kg/s].
+    pub equivalent_damping: Vec<f64>,
+    /// Fixed-point iterations done.
+    pub iterations: usize,
+}
+
+/// Optimal control with quadratic drag (MODEL.md §9) by equivalent linearisation around the
+/// optimal motion (§12): each term's drag is replaced by the damper `L² B_eq` on its DOF with
+/// the energy-equivalent `B_eq = k ⟨|v_r|³⟩/⟨v_r²⟩` (`k = ½ρC_dA`, `v_r = L ξ'_d` over one
+/// period of the optimal motion, on the fine grid), the QP is solved again, and
+/// `B_eq ← B_eq + ½(B_new − B_eq)` until `max |B_new − B_eq|/B_new ≤ tolerance` (at most
+/// `max_iterations`, else [`FreqError::NotConverged`]). The control is optimal for the
+/// linearised system; replay it with the drag force in the time domain to see how close the
+/// non-linear power is (`crates/wec-time/tests/control_replay.rs`). Terms that include the
+/// wave particle velocity are refused (their excitation share is not modelled here).
+pub fn solve_with_drag(
+    device: &Device,
+    sea: &WaveComponents,
+    options: &ControlOptions,
+    drags: &[crate::drag::QuadraticDrag],
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<DragControl, FreqError> {
+    crate::require_positive("tolerance", tolerance)?;
+    if let Some(t) = drags.iter().find(|t| t.includes_wave_velocity()) {
+        return Err(FreqError::Invalid(format!(
+            "drag term '{}' includes the wave velocity: optimal control linearises drag on the \
+             body velocity only (use DragSpec::without_wave_velocity)",
+            t.label()
+        )));
+    }
+    let mut b = vec![0.0; drags.len()];
+    let mut change = f64::INFINITY;
+    for it in 1..=max_iterations.max(1) {
+        let mut dev = device.clone();
+        for (t, &bq) in drags.iter().zip(&b) {
+            let l = t.lever();
+            dev.mooring_damping[(t.dof(), t.dof())] += l * l * bq;
+        }
+        let pr = ControlProblem::new(&dev, sea, options)?;
+        let sol = pr.solve()?;
+        let nt = 16 * pr.collocation();
+        let times = fine_times(pr.fundamental, nt);
+        change = 0.0;
+        let mut new_b = Vec::with_capacity(drags.len());
+        for (t, &bq) in drags.iter().zip(&b) {
+            let vel: Vec<DVector<Complex64>> = sol
+                .displacement
+                .iter()
+                .zip(&sol.omega)
+                .map(|(x, &w)| DVector::from_element(1, x[t.dof()] * Complex64::new(0.0, w)))
+                .collect();
+            let v = &series(&sol.omega, &vel, &times)[0];
+            let l = t.lever();
+            let (m3, m2) = v.iter().fold((0.0, 0.0), |(a, c), &vi| {
+                let vr = (l * vi).abs();
+                (a + vr * vr * vr, c + vr * vr)
+            });
+            let target = if m2 > 0.0 {
+                t.coefficient() * m3 / m2
+            } else {
+                0.0
+            };
+            if target > 0.0 {
+                change = f64::max(change, (target - bq).abs() / target);
+            }
+            new_b.push(bq + 0.5 * (target - bq));
+        }
+        if change <= tolerance {
+            return Ok(DragControl {
+                solution: sol,
+                equivalent_damping: b,
+                iterations: it,
+            });
+        }
+        b = new_b;
+    }
+    Err(FreqError::NotConverged {
+        what: "optimal control with linearised drag".into(),
+        iterations: max_iterations,
+        change,
+        tolerance,
+        detail: format!("B_eq = {b:?} kg/s"),
+    })
 }

@@ -224,3 +224,88 @@ fn force_limited_optimum_beats_saturated_pi_grid() {
     assert!(opt >= pi.solution.power_mechanical * (1.0 - 1e-7));
     assert!(best.0 >= pi.solution.power_mechanical * (1.0 - 1e-2));
 }
+
+/// Optimal control with quadratic drag on the body velocity (MODEL.md §9; issue 16 item 3):
+/// the control is optimised on the energy-equivalent linearisation (`solve_with_drag`), then
+/// replayed through the Cummins solver with the true drag force `−½ρC_dA|ξ'|ξ'` acting
+/// (wec_time::DragForce in a PtoSet). Reported: how close the time-domain power of the
+/// control and the drag dissipation are to the frequency-domain ones.
+#[test]
+fn optimal_control_with_linearised_drag_replays_with_true_drag() {
+    use wec_freq::control::solve_with_drag;
+    use wec_freq::drag::{DragSpec, QuadraticDrag};
+    use wec_time::{DragForce, PtoSet};
+    let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
+    let mem = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
+    let w = std::f64::consts::TAU / 9.0;
+    let sea = WaveComponents::regular(1.0, w, 0.0);
+    let dev = Device::single(&h, 0.0, 0.0);
+    let cfg = SimulationConfig {
+        dt: 0.02,
+        duration: 400.0,
+        ramp: Some(20.0),
+        averaging: Averaging::WholePeriodsAfter(250.0),
+        ..Default::default()
+    };
+    let wave = WaveInput::Components(sea.clone());
+    // C_d = 1 on the waterplane disc (π a²), a 1 m stroke limit.
+    let drag = QuadraticDrag::new(
+        &h,
+        &DragSpec::new(0, 1.0, std::f64::consts::PI * 25.0).without_wave_velocity(),
+    )
+    .unwrap();
+    let opts = ControlOptions {
+        limits: PtoLimits {
+            max_stroke: Some(1.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let r = solve_with_drag(&dev, &sea, &opts, std::slice::from_ref(&drag), 1e-6, 100).unwrap();
+    let s = &r.solution;
+    // Frequency-domain drag dissipation of the linearised damper: B_eq ⟨ξ'²⟩.
+    let v2: f64 = s
+        .stroke
+        .iter()
+        .zip(&s.omega)
+        .map(|(y, &w)| 0.5 * (w * y[0].norm()).powi(2))
+        .sum();
+    let fd_drag = r.equivalent_damping[0] * v2;
+    let no_drag = ControlProblem::new(&dev, &sea, &opts)
+        .unwrap()
+        .solve()
+        .unwrap()
+        .power_mechanical;
+    let pto = PrescribedForcePto::from_control(s, vec![vec![1.0]], cfg.ramp).unwrap();
+    let set = PtoSet::new(1)
+        .with("control", pto)
+        .unwrap()
+        .with(
+            "drag",
+            DragForce::new(&h, &[drag], &wave, cfg.ramp).unwrap(),
+        )
+        .unwrap();
+    let res = Simulation::with_memory(&h, &mem, &wave, &cfg)
+        .unwrap()
+        .run(&set)
+        .unwrap();
+    let p = set.mean_powers(&res).unwrap();
+    eprintln!(
+        "drag C_d = 1, stroke 1 m: B_eq = {:.4e} kg/s after {} iterations; FD control power \
+         {:.6e} W (without drag {no_drag:.6e}), TD {:.6e} W (ratio {:.5}); drag dissipation FD \
+         {fd_drag:.5e} W, TD {:.5e} W; max |x| FD {:.4} m, TD {:.4} m",
+        r.equivalent_damping[0],
+        r.iterations,
+        s.power_mechanical,
+        p[0],
+        p[0] / s.power_mechanical,
+        p[1],
+        s.stroke_max[0],
+        res.summary.max_displacement[0]
+    );
+    assert!(s.power_mechanical < no_drag);
+    // Measured 9e-4 (control power) and 2e-3 (drag dissipation): the linearisation error
+    // (the true drag force has harmonics the equivalent damper has not).
+    assert!((p[0] / s.power_mechanical - 1.0).abs() < 5e-3);
+    assert!((p[1] / fd_drag - 1.0).abs() < 1e-2);
+}
