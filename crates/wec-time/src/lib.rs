@@ -27,6 +27,7 @@
 // Dense small-matrix loops read best with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
+pub mod bemio;
 pub mod compose;
 pub mod drag;
 pub mod elements;
