@@ -47,6 +47,15 @@
 //! primal infeasibility the constraint kinds are re-solved in subsets to name the smallest
 //! combination that cannot be met ([`FreqError::Infeasible`]).
 //!
+//! **For a CLI or case file** (issue 16's contract, not wired yet): `power` =
+//! [`ControlSolution::power_mechanical`] (or `objective_w`), `displacement_amplitude` = the
+//! largest `displacement_max`, and `control: {kind: "optimal", objective_w, iterations,
+//! constraints_active: {force, stroke, velocity} (= `active`), force_max_n (= max of
+//! `force_max`), stroke_max_m (= max of `stroke_max`)}`; the time series for `--out` from
+//! [`ControlSolution::force_series`] / [`ControlSolution::displacement_series`] over
+//! [`ControlSolution::period`]. A `--spectrum` sea must be discretised on multiples of its
+//! Δω (e.g. `Discretisation::new(Δω, Δω, n)`), else [`ControlProblem::new`] refuses it.
+//!
 //! Quadratic drag on the body velocity enters through an energy-equivalent linear damper
 //! iterated to a fixed point around the optimal motion ([`solve_with_drag`]).
 //!
@@ -103,7 +112,7 @@ pub struct DriveTrain {
     pub gear_ratio: f64,
     /// Generator torque constant k_t [N·m/A] (> 0).
     pub torque_constant: f64,
-    /// Winding resistance R [Ω] (≥ 0).
+    /// Winding resistance R \[Ω\] (≥ 0).
     pub winding_resistance: f64,
     /// Shaft inertia J [kg·m²] (≥ 0).
     pub inertia: f64,
@@ -154,10 +163,10 @@ impl DriveTrain {
 /// What is maximised.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Objective {
-    /// Mean mechanical power into the generators, `−⟨u_g ẏ⟩` (3.29) [W].
+    /// Mean mechanical power into the generators, `−⟨u_g ẏ⟩` (3.29) \[W\].
     #[default]
     Mechanical,
-    /// Mean electrical power, mechanical minus winding loss [W].
+    /// Mean electrical power, mechanical minus winding loss \[W\].
     Electrical,
 }
 
@@ -222,26 +231,26 @@ pub struct ControlSolution {
     pub fundamental: f64,
     /// Harmonic frequencies `ω_k = kω₀` [rad/s].
     pub omega: Vec<f64>,
-    /// PTO (generator) force amplitudes `U_k` [N], per harmonic, length m.
+    /// PTO (generator) force amplitudes `U_k` \[N\], per harmonic, length m.
     pub force: Vec<DVector<Complex64>>,
-    /// Stroke amplitudes `Y_k = EᵀX_k` [m], per harmonic.
+    /// Stroke amplitudes `Y_k = EᵀX_k` \[m\], per harmonic.
     pub stroke: Vec<DVector<Complex64>>,
     /// DOF displacement amplitudes `X_k` [m, rad], per harmonic.
     pub displacement: Vec<DVector<Complex64>>,
-    /// Mean mechanical power into the generators `−⟨u_g·ẏ⟩` [W].
+    /// Mean mechanical power into the generators `−⟨u_g·ẏ⟩` \[W\].
     pub power_mechanical: f64,
-    /// Mean power absorbed from the waves at the bodies (adds drive-train friction) [W].
+    /// Mean power absorbed from the waves at the bodies (adds drive-train friction) \[W\].
     pub power_absorbed: f64,
-    /// Mean electrical power (mechanical minus winding loss) [W].
+    /// Mean electrical power (mechanical minus winding loss) \[W\].
     pub power_electrical: f64,
-    /// The objective's value [W].
+    /// The objective's value \[W\].
     pub objective_w: f64,
-    /// Largest |force| per PTO over the period (fine grid of 16 N_c points) [N].
+    /// Largest |force| per PTO over the period (fine grid of 16 N_c points) \[N\].
     pub force_max: Vec<f64>,
     /// Largest |force| per PTO where the force limit applies (the generator force, or the
-    /// force on the body with [`ControlOptions::force_limit_on_body`]) [N].
+    /// force on the body with [`ControlOptions::force_limit_on_body`]) \[N\].
     pub force_limited_max: Vec<f64>,
-    /// Largest |stroke| per PTO [m].
+    /// Largest |stroke| per PTO \[m\].
     pub stroke_max: Vec<f64>,
     /// Largest |stroke velocity| per PTO [m/s].
     pub velocity_max: Vec<f64>,
@@ -251,27 +260,27 @@ pub struct ControlSolution {
     pub active: ActiveConstraints,
     /// Interior-point iterations (0 for a structured controller).
     pub iterations: u32,
-    /// Wall time of the QP solve [s] (set-up excluded).
+    /// Wall time of the QP solve \[s\] (set-up excluded).
     pub solve_time_s: f64,
 }
 
 impl ControlSolution {
-    /// Period `2π/ω₀` [s].
+    /// Period `2π/ω₀` \[s\].
     pub fn period(&self) -> f64 {
         std::f64::consts::TAU / self.fundamental
     }
 
-    /// PTO forces at times `t` [s]: `u_p(t) = Σ_k Re(U_{p,k} e^{iω_k t})`; `[pto][time]`.
+    /// PTO forces at times `t` \[s\]: `u_p(t) = Σ_k Re(U_{p,k} e^{iω_k t})`; `[pto][time]`.
     pub fn force_series(&self, t: &[f64]) -> Vec<Vec<f64>> {
         series(&self.omega, &self.force, t)
     }
 
-    /// Strokes at times `t` [s]; `[pto][time]`.
+    /// Strokes at times `t` \[s\]; `[pto][time]`.
     pub fn stroke_series(&self, t: &[f64]) -> Vec<Vec<f64>> {
         series(&self.omega, &self.stroke, t)
     }
 
-    /// DOF displacements at times `t` [s]; `[dof][time]`.
+    /// DOF displacements at times `t` \[s\]; `[dof][time]`.
     pub fn displacement_series(&self, t: &[f64]) -> Vec<Vec<f64>> {
         series(&self.omega, &self.displacement, t)
     }
@@ -568,7 +577,7 @@ impl ControlProblem {
 
     /// The unconstrained optimum of the objective in closed form, harmonic by harmonic:
     /// `Σ_k ⅛ c_kᴴ (G_k + αI)⁻¹ c_k`, `c_k = iω_k Y_oc,k`; for one DOF without losses
-    /// `Σ_k |F_e,k|²/(8B)` (3.37) [W].
+    /// `Σ_k |F_e,k|²/(8B)` (3.37) \[W\].
     pub fn unconstrained_power(&self) -> f64 {
         let m = self.n_ptos();
         let mut p = 0.0;
