@@ -37,7 +37,8 @@ use wec_freq::optim::brent_min;
 use wec_hydro::{BodyInfo, Depth, Dof, HydroData, Hydrodynamics, Mode};
 
 use super::FigureOptions;
-use crate::plot::{FigureOutput, Legend, LinePlot, Series, Stroke};
+use super::T_STAR;
+use crate::plot::{colour, FigureOutput, Legend, LinePlot, Marker, Series, Stroke};
 
 /// Added mass of a semi-infinite circular cylinder moving along its axis, over `πρb³`
 /// (the chapter's value, MODEL.md §6).
@@ -466,47 +467,45 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     let x = col(|r| r.t_star);
     let finite: Vec<&Row> = rows.iter().filter(|r| r.d_over_a.is_finite()).collect();
     let mut pd = LinePlot::new(
-        "Ex. 3.3 — optimal draught of body 2 (none finite below the float's resonance: d = inf)",
-        "T* = T (g/a)^1/2",
-        "d / a",
+        "Ex. 3.3 — optimal draught of body 2 (none finite below the float's resonance: d = ∞)",
+        T_STAR,
+        "d/a",
     );
     pd.x_range = Some((x[0], x[x.len() - 1]));
     pd.y_range = Some((0.0, 25.0));
     let (reach, short): (Vec<&Row>, Vec<&Row>) = finite.iter().partition(|r| r.reaches_bound);
     pd.series.push(
         Series::line(
-            "optimal d/a (P = Pmax)",
+            "optimal d/a (P = Pₘₐₓ)",
             reach.iter().map(|r| r.t_star).collect(),
             reach.iter().map(|r| r.d_over_a).collect(),
         )
-        .with_colour(0),
+        .with_colour(0)
+        .with_column("optimal d/a (P = Pₘₐₓ)"),
     );
     if !short.is_empty() {
         pd.series.push(
-            Series::line(
-                "best admissible d/a (P < Pmax)",
+            Series::points(
+                "best admissible d/a (P < Pₘₐₓ)",
                 short.iter().map(|r| r.t_star).collect(),
                 short.iter().map(|r| r.d_over_a).collect(),
             )
             .with_colour(3)
-            .with_stroke(Stroke::Points),
+            .with_column("best admissible d/a (P < Pₘₐₓ)"),
         );
     }
-    pd.legend = Legend::UpperLeft;
     let mut pc = LinePlot::new(
         "Ex. 3.3 — optimal PTO damping",
-        "T* = T (g/a)^1/2",
-        "log10 C*,  C* = C/(rho a^5/2 g^1/2)",
+        T_STAR,
+        "log₁₀ C*,  C* = C/(ρ√(a⁵g))",
     );
     pc.series.push(
-        Series::line("optimal C* (log10)", x.clone(), col(|r| r.c_star.log10())).with_colour(1),
+        Series::line("optimal C*", x.clone(), col(|r| r.c_star.log10()))
+            .with_colour(1)
+            .with_column("log₁₀ C* (optimal)"),
     );
-    pc.legend = Legend::UpperLeft;
-    let mut pp = LinePlot::new(
-        "Ex. 3.3 — power at the optimum",
-        "T* = T (g/a)^1/2",
-        "P / Pmax",
-    );
+    pc.legend = Legend::None;
+    let mut pp = LinePlot::new("Ex. 3.3 — power at the optimum", T_STAR, "P/Pₘₐₓ");
     pp.y_range = Some((0.0, 1.05));
     pp.series.push(
         Series::line(
@@ -514,7 +513,8 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
             x.clone(),
             col(|r| r.power_ratio),
         )
-        .with_colour(0),
+        .with_colour(colour::POWER)
+        .with_column("P/Pₘₐₓ, two bodies, optimal d and C"),
     );
     pp.series.push(
         Series::line(
@@ -523,33 +523,40 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
             col(|r| r.fixed_ratio),
         )
         .with_colour(2)
-        .with_stroke(Stroke::Dashed),
+        .with_stroke(Stroke::Dashed)
+        .with_column("P/Pₘₐₓ, float on a fixed reference, optimal C"),
     );
-    pp.legend = Legend::LowerRight;
     let mut pa = LinePlot::new(
         "Ex. 3.3 float (BEM) — cf. Fig. 3.13",
-        "T* = T (g/a)^1/2",
-        "A11* = A11/(rho pi a^3), B11* = B11/(rho pi a^3 omega)",
+        T_STAR,
+        "A11* = A11/(ρπa³),  B11* = B11/(ρπa³ω)",
     );
-    pa.legend = Legend::LowerRight;
-    pa.series
-        .push(Series::line("A11*", x.clone(), col(|r| r.a11_star)).with_colour(0));
+    pa.series.push(
+        Series::line("A11*", x.clone(), col(|r| r.a11_star))
+            .with_colour(colour::ADDED_MASS)
+            .with_column("A11* = A11/(ρπa³)"),
+    );
     pa.series.push(
         Series::line("B11*", x.clone(), col(|r| r.b11_star))
-            .with_colour(1)
-            .with_stroke(Stroke::Dashed),
+            .with_colour(colour::DAMPING)
+            .with_stroke(Stroke::Dashed)
+            .with_column("B11* = B11/(ρπa³ω)"),
     );
-    // Haskind (3.81) from the BEM's excitation: on top of B11* when the data are consistent.
+    // Haskind (3.81) from the BEM's excitation: open circles on every few points, so that the
+    // B11* curve stays visible underneath when the data are consistent.
+    let every = (x.len() / 25).max(1);
     pa.series.push(
         Series::line(
-            "B11* from F_e1 (Haskind)",
+            "B11* from Fₑ₁ (Haskind)",
             x,
             rows.iter()
                 .map(|r| r.b11_star * (1.0 + r.haskind))
                 .collect(),
         )
-        .with_colour(2)
-        .with_stroke(Stroke::Points),
+        .with_colour(colour::HASKIND)
+        .with_stroke(Stroke::None)
+        .with_marker(Marker::OpenCircle, every)
+        .with_column("B11* from Fₑ₁ (Haskind)"),
     );
     Ok(vec![
         FigureOutput {

@@ -6,7 +6,8 @@ use wec_freq::Device;
 use wec_hydro::hemisphere::Hemisphere;
 
 use super::FigureOptions;
-use crate::plot::{FigureOutput, Legend, LinePlot, Series, Stroke};
+use super::T_STAR;
+use crate::plot::{colour, fmt_fixed, FigureOutput, LinePlot, Series, Stroke};
 
 /// One curve family of Figs 3.8–3.9: C* and, over T*, P/P_max and |X|/A_w.
 pub struct Curve {
@@ -52,19 +53,18 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     let n = if opts.quick { 81 } else { 401 };
     let data = curves(n)?;
     let mut p = LinePlot::new(
-        "Fig. 3.8 — heaving hemisphere, linear damper (K = 0)",
-        "T* = T (g/a)^1/2",
-        "P / Pmax",
+        "Fig. 3.8 — heaving hemisphere, linear damper (K = 0): absorbed power",
+        T_STAR,
+        "P/Pₘₐₓ",
     );
     p.x_range = Some((4.0, 12.0));
     p.y_range = Some((0.0, 1.05));
     let mut x = LinePlot::new(
-        "Fig. 3.9 — heaving hemisphere, linear damper (K = 0)",
-        "T* = T (g/a)^1/2",
-        "|X| / Aw",
+        "Fig. 3.9 — heaving hemisphere, linear damper (K = 0): displacement amplitude",
+        T_STAR,
+        "|X|/Aw",
     );
     x.x_range = Some((4.0, 12.0));
-    x.legend = Legend::UpperLeft;
     for (
         i,
         Curve {
@@ -75,22 +75,20 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
         },
     ) in data.into_iter().enumerate()
     {
-        let label = format!("C* = {c:.1}");
-        // Distinguishable in black and white too: the middle curve dashed.
-        let stroke = if i == 1 {
-            Stroke::Dashed
-        } else {
-            Stroke::Solid
-        };
+        let label = format!("C* = {}", fmt_fixed(c, 1));
+        // Distinguishable in black and white too: one dash pattern per curve.
+        let stroke = [Stroke::Solid, Stroke::Dashed, Stroke::DashDot][i % 3];
         p.series.push(
             Series::line(&label, ts.clone(), ps)
-                .with_colour(i)
-                .with_stroke(stroke),
+                .with_colour(colour::family(i))
+                .with_stroke(stroke)
+                .with_column(format!("P/Pₘₐₓ, C* = {}", fmt_fixed(c, 1))),
         );
         x.series.push(
             Series::line(&label, ts, xs)
-                .with_colour(i)
-                .with_stroke(stroke),
+                .with_colour(colour::family(i))
+                .with_stroke(stroke)
+                .with_column(format!("|X|/Aw, C* = {}", fmt_fixed(c, 1))),
         );
     }
     Ok(vec![

@@ -20,7 +20,8 @@ use wec_bem::{solve, Body, Problem, SolverOptions, Symmetry};
 use wec_hydro::{Depth, Mode};
 
 use super::FigureOptions;
-use crate::plot::{FigureOutput, Legend, LinePlot, Series, Stroke};
+use super::T_STAR;
+use crate::plot::{colour, Axis, FigureOutput, LinePlot, RefLine, Series, Stroke};
 
 /// Depth of body 2's bottom in units of a.
 const D_OVER_A: f64 = 6.0;
@@ -92,7 +93,9 @@ pub fn coefficients(t_star: &[f64], n_theta: usize) -> Result<Vec<(f64, f64, f64
     Ok(out)
 }
 
-/// Build the figure.
+/// Build the figure: A11*, B11* above; the column's A22/(πρb³) below, against the
+/// semi-infinite cylinder's 0.6897 (its own scale: on the top panel it would leave half the
+/// range empty).
 pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     let (n_t, n_theta) = if opts.quick { (15, 16) } else { (57, 32) };
     let t_star: Vec<f64> = (0..n_t)
@@ -101,31 +104,44 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     let c = coefficients(&t_star, n_theta)?;
     let mut p = LinePlot::new(
         "Fig. 3.13 — Ex. 3.3 float in heave (BEM, wec-bem)",
-        "T* = T (g/a)^1/2",
+        T_STAR,
         "A11* = A11/(ρπa³),  B11* = B11/(ρπa³ω)",
     );
     p.x_range = Some((2.0, 16.0));
-    // Room above the A22 points for the legend.
-    p.y_range = Some((-0.02, 0.85));
-    p.legend = Legend::UpperRight;
-    p.series.push(Series::line(
-        "A11*",
-        t_star.clone(),
-        c.iter().map(|x| x.0).collect(),
-    ));
+    p.series.push(
+        Series::line("A11*", t_star.clone(), c.iter().map(|x| x.0).collect())
+            .with_colour(colour::ADDED_MASS)
+            .with_column("A11* = A11/(ρπa³)"),
+    );
     p.series.push(
         Series::line("B11*", t_star.clone(), c.iter().map(|x| x.1).collect())
-            .with_stroke(Stroke::Dashed),
+            .with_colour(colour::DAMPING)
+            .with_stroke(Stroke::Dashed)
+            .with_column("B11* = B11/(ρπa³ω)"),
     );
-    p.series.push(
-        Series::line(
-            "A22/(πρb³) (column, 0.6897 expected)",
-            t_star,
-            c.iter().map(|x| x.2).collect(),
-        )
-        .with_stroke(Stroke::Points),
+    let mut q = LinePlot::new(
+        "the fixed column (body 2) in the same computation",
+        T_STAR,
+        "A22/(πρb³)",
     );
-    Ok(vec![FigureOutput::single("fig3_13", p)])
+    q.x_range = Some((2.0, 16.0));
+    q.series.push(
+        Series::line("A22/(πρb³), BEM", t_star, c.iter().map(|x| x.2).collect())
+            .with_colour(colour::ADDED_MASS)
+            .with_column("A22/(πρb³)"),
+    );
+    q.ref_lines.push(RefLine {
+        label: "semi-infinite cylinder, 0.6897".into(),
+        y: 0.6897,
+        axis: Axis::Left,
+        colour: colour::REFERENCE,
+        stroke: Stroke::Dashed,
+    });
+    Ok(vec![FigureOutput {
+        stem: "fig3_13".into(),
+        panels: vec![p, q],
+        size: (900, 900),
+    }])
 }
 
 #[cfg(test)]

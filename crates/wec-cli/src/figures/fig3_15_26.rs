@@ -16,7 +16,10 @@ use wec_time::{
 use wec_waves::{discretise, Discretisation, PiersonMoskowitz};
 
 use super::FigureOptions;
-use crate::plot::{FigureOutput, Legend, LinePlot, Series, Stroke};
+use crate::plot::{
+    colour, fmt_fixed, times_ten, Axis, FigureOutput, Legend, LinePlot, Note, RefLine, Scale,
+    Series, Stroke,
+};
 
 /// Gas volume used for the §3.7.6 circuit [m³].
 pub const V0_LATCHING: f64 = 3.45;
@@ -77,6 +80,14 @@ fn thermal(opts: &FigureOptions) -> ThermalOptions {
     }
 }
 
+/// Unicode subscript digit(s) of `k`.
+fn sub(k: usize) -> String {
+    k.to_string()
+        .chars()
+        .map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or(c))
+        .collect()
+}
+
 fn stride_for(warmup: f64, duration: f64) -> usize {
     // Record the start of the averaging window (needed for the summary) and little else.
     let t = if warmup > 0.0 { warmup } else { duration };
@@ -98,26 +109,42 @@ pub fn build_3_15(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     let forces: Vec<f64> = phi_hs.iter().map(|p| p * hs).collect();
     let grid = coulomb_grid(&sims, &forces, 1.0, None)?;
     let mut p = LinePlot::new(
-        "Fig. 3.15 — constant Coulomb force Φ, hemisphere a = 5 m, 15-min averages",
+        "Fig. 3.15 — Coulomb force Φ, a = 5 m, Hs = 2 m, 15-min means; grey: P/Hs² = G(Φ/Hs)² \
+         (3.96)",
         "Φ/Hs (kN/m)",
         "P/Hs² (kW/m²)",
     );
+    let y_max = 12.0;
     p.x_range = Some((0.0, 250.0));
-    p.y_range = Some((0.0, 12.0));
+    p.y_range = Some((0.0, y_max));
     let x: Vec<f64> = phi_hs.iter().map(|v| v / 1e3).collect();
     for (i, (te, row)) in tes.iter().zip(&grid).enumerate() {
         let y = row.iter().map(|c| c.mean_power / hs / hs / 1e3).collect();
-        p.series
-            .push(Series::line(format!("Te = {te} s"), x.clone(), y).with_colour(i));
+        p.series.push(
+            Series::line(format!("Te = {te} s"), x.clone(), y)
+                .with_colour(colour::family(i))
+                .with_column(format!("P/Hs² (kW/m²), Te = {te} s")),
+        );
     }
+    // The parabolas in one grey, labelled where they leave the axes (not in the legend:
+    // four more entries would cover the curves).
     for (k, g) in [0.4e-6, 0.6e-6, 1.0e-6, 2.0e-6].iter().enumerate() {
         let xs: Vec<f64> = (0..=100).map(|j| 2.5 * j as f64).collect();
         let ys = xs.iter().map(|xk| g * (xk * 1e3).powi(2) / 1e3).collect();
+        let name = format!("G{} = {} s/kg", sub(k + 1), times_ten(*g, -6, 1));
         p.series.push(
-            Series::line(format!("G{} = {:.1}e-6 s/kg", k + 1, g * 1e6), xs, ys)
-                .with_colour(5 + k % 3)
-                .with_stroke(Stroke::Dashed),
+            Series::line("", xs, ys)
+                .with_colour(colour::REFERENCE)
+                .with_stroke(Stroke::Dashed)
+                .with_column(format!("P/Hs² (kW/m²), parabola {name}")),
         );
+        // Where P/Hs² = y_max: Φ/Hs = √(y_max/(G·10³)) kN/m.
+        let x_exit = (y_max / (g * 1e3)).sqrt();
+        p.notes.push(Note {
+            text: format!("G{}", sub(k + 1)),
+            at: (x_exit + 2.0, 0.955 * y_max),
+            colour: colour::REFERENCE,
+        });
     }
     Ok(vec![FigureOutput::single("fig3_15", p)])
 }
@@ -140,30 +167,40 @@ pub fn build_3_16(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     };
     let t_min: Vec<f64> = ts.time.iter().map(|t| t / 60.0).collect();
     let sum = &run.summary;
+    // p₁ and p₂ differ twentyfold: one panel each, so that neither is a flat line.
     let mut top = LinePlot::new(
         &format!(
-            "Fig. 3.16 — Hs = 1.5 m, Te = 11 s, controlled q_m (G = 0.6e-6 s/kg): p̄1 = {:.1} bar, \
-             p̄2 = {:.1} bar",
-            sum.p1_mean / 1e5,
-            sum.p2_mean / 1e5
+            "Fig. 3.16 — Hs = 1.5 m, Te = 11 s, controlled qₘ (G = {} s/kg): mean p₁ = {} bar, \
+             mean p₂ = {} bar",
+            times_ten(0.6e-6, -6, 1),
+            fmt_fixed(sum.p1_mean / 1e5, 1),
+            fmt_fixed(sum.p2_mean / 1e5, 1)
         ),
         "t (min)",
-        "gas pressure (bar)",
+        "p₁, HP gas (bar)",
     );
-    top.series
-        .push(Series::line("p1 (HP)", t_min.clone(), col("p1_bar")).with_colour(1));
-    top.series
-        .push(Series::line("p2 (LP)", t_min.clone(), col("p2_bar")).with_colour(2));
-    top.legend = Legend::LowerRight;
+    top.series.push(
+        Series::line("p₁ (HP)", t_min.clone(), col("p1_bar"))
+            .with_colour(colour::P1)
+            .with_column("p₁ (bar)"),
+    );
+    top.legend = Legend::None;
+    let mut mid = LinePlot::new("", "t (min)", "p₂, LP gas (bar)");
+    mid.series.push(
+        Series::line("p₂ (LP)", t_min.clone(), col("p2_bar"))
+            .with_colour(colour::P2)
+            .with_column("p₂ (bar)"),
+    );
+    mid.legend = Legend::None;
     let mut bottom = LinePlot::new(
         &format!(
-            "P̄/Hs² = {:.2}, P̄m/Hs² = {:.2} kW/m² (chapter 10.21, 10.25), σ(Pm) = {:.1} %",
-            sum.mean_power / hs / hs / 1e3,
-            sum.machine_power / hs / hs / 1e3,
-            100.0 * sum.machine_power_std_ratio()
+            "mean P/Hs² = {}, mean Pₘ/Hs² = {} kW/m² (chapter 10.21, 10.25), σ(Pₘ) = {} %",
+            fmt_fixed(sum.mean_power / hs / hs / 1e3, 2),
+            fmt_fixed(sum.machine_power / hs / hs / 1e3, 2),
+            fmt_fixed(100.0 * sum.machine_power_std_ratio(), 1)
         ),
         "t (min)",
-        "power / Hs² (kW/m²)",
+        "power/Hs² (kW/m²)",
     );
     let scale = 1.0 / (hs * hs * 1e3);
     // P(t) = Φ|ξ'| is a train of spikes (zero while held); thick polylines through it draw
@@ -179,22 +216,24 @@ pub fn build_3_16(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
         pb.push((e[k + stride] - e[k]) / dt * scale);
         k += stride;
     }
-    bottom
-        .series
-        .push(Series::line("P(t)/Hs², 10-s means", tb, pb).with_colour(0));
+    bottom.series.push(
+        Series::line("P(t)/Hs², 10-s means", tb, pb)
+            .with_colour(colour::POWER)
+            .with_column("P/Hs² (kW/m²), 10-s means"),
+    );
     bottom.series.push(
         Series::line(
-            "Pm(t)/Hs²",
+            "Pₘ(t)/Hs²",
             t_min,
             col("machine_power_W").iter().map(|p| p * scale).collect(),
         )
-        .with_colour(2)
-        .with_stroke(Stroke::Dashed),
+        .with_colour(colour::MACHINE_POWER)
+        .with_column("Pₘ/Hs² (kW/m²)"),
     );
     Ok(vec![FigureOutput {
         stem: "fig3_16".into(),
-        panels: vec![top, bottom],
-        size: (1000, 900),
+        panels: vec![top, mid, bottom],
+        size: (1000, 1150),
     }])
 }
 
@@ -229,33 +268,55 @@ pub fn build_3_17_19(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
         .collect();
     let pw: Vec<f64> = opt.iter().map(|o| o.summary.mean_power / 1e3).collect();
     let p1: Vec<f64> = opt.iter().map(|o| o.summary.p1_mean / 1e5).collect();
+    // G (s/kg) and ξmax/Aw (dimensionless): two axes.
     let mut f17 = LinePlot::new(
-        "Fig. 3.17 — regular waves Aw = 0.667 m, T = 9 s: optimal G and ξmax/Aw",
+        "Fig. 3.17 — regular waves Aw = 0.667 m, T = 9 s: optimal G and ξₘₐₓ/Aw",
         "latching parameter R",
-        "G_opt × 10⁶ (s/kg), ξmax/Aw",
+        "optimal G (×10⁻⁶ s/kg)",
     );
-    f17.series
-        .push(Series::line("G_opt × 10⁶ (s/kg)", rs.clone(), g).with_colour(0));
+    f17.y2_label = "ξₘₐₓ/Aw".into();
     f17.series.push(
-        Series::line("ξmax/Aw", rs.clone(), xi)
-            .with_colour(1)
-            .with_stroke(Stroke::Dashed),
+        Series::line("optimal G (left)", rs.clone(), g)
+            .with_colour(colour::GAIN)
+            .with_column("optimal G (×10⁻⁶ s/kg)"),
     );
-    f17.legend = Legend::UpperLeft;
+    f17.series.push(
+        Series::line("ξₘₐₓ/Aw (right)", rs.clone(), xi)
+            .with_colour(colour::DISPLACEMENT)
+            .with_stroke(Stroke::Dashed)
+            .on_right()
+            .with_column("ξₘₐₓ/Aw"),
+    );
+    // The deep-water bound of an axisymmetric heaving body (3.41), ρg³Aw²/(4ω³).
+    let omega = std::f64::consts::TAU / T_REG;
+    let bound = wec_freq::max_power_axisymmetric_heave(&s.h, omega, AW) / 1e3;
     let mut f18 = LinePlot::new(
-        "Fig. 3.18 — mean absorbed power, G optimised for each R (bound ρg³Aw²/4ω³ = 316 kW)",
+        "Fig. 3.18 — mean absorbed power, G optimised for each R",
         "latching parameter R",
         "P (kW)",
     );
-    f18.series
-        .push(Series::line("P", rs.clone(), pw).with_colour(0));
-    f18.legend = Legend::None;
+    f18.series.push(
+        Series::line("P, optimal G", rs.clone(), pw)
+            .with_colour(colour::POWER)
+            .with_column("P (kW)"),
+    );
+    f18.ref_lines.push(RefLine {
+        label: format!("bound ρg³Aw²/(4ω³) = {} kW (3.41)", fmt_fixed(bound, 0)),
+        y: bound,
+        axis: Axis::Left,
+        colour: colour::REFERENCE,
+        stroke: Stroke::Dotted,
+    });
     let mut f19 = LinePlot::new(
         "Fig. 3.19 — mean HP gas pressure, G optimised for each R",
         "latching parameter R",
-        "p̄1 (bar)",
+        "mean p₁ (bar)",
     );
-    f19.series.push(Series::line("p1", rs, p1).with_colour(0));
+    f19.series.push(
+        Series::line("mean p₁", rs, p1)
+            .with_colour(colour::P1)
+            .with_column("mean p₁ (bar)"),
+    );
     f19.legend = Legend::None;
     Ok(vec![
         FigureOutput::single("fig3_17", f17),
@@ -264,8 +325,9 @@ pub fn build_3_17_19(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     ])
 }
 
-/// Excitation (×10, MN), velocity and displacement panels of a run over `[t0, t1]`, scaled
-/// by `scale` (1 for regular waves, 1/Hs for irregular).
+/// Velocity (left axis) and excitation force (right axis, MN) above, displacement below, of
+/// a run over `[t0, t1]`; velocity and displacement scaled by `scale` (1 for regular waves,
+/// 1/Hs for irregular, `unit` then "Hs").
 fn series_panels(
     run: &HydraulicRun,
     title: &str,
@@ -280,27 +342,51 @@ fn series_panels(
         .collect();
     let t: Vec<f64> = idx.iter().map(|&k| ts.time[k]).collect();
     let pick = |v: &Vec<f64>, f: f64| -> Vec<f64> { idx.iter().map(|&k| v[k] * f).collect() };
+    kinematics_panels(
+        title,
+        &t,
+        pick(&ts.velocity[0], scale),
+        pick(&ts.excitation[0], 1e-6),
+        pick(&ts.position[0], scale),
+        unit,
+    )
+}
+
+/// The panels of Figs 3.20–3.21 and 3.25–3.26 (and the Coulomb demonstration) from the time
+/// series: velocity [m/s] (or per `unit`), excitation [MN], displacement [m] (or per `unit`).
+pub(super) fn kinematics_panels(
+    title: &str,
+    t: &[f64],
+    velocity: Vec<f64>,
+    excitation_mn: Vec<f64>,
+    position: Vec<f64>,
+    unit: &str,
+) -> Vec<LinePlot> {
     let (vlab, xlab) = if unit.is_empty() {
         ("dξ/dt (m/s)".to_string(), "ξ (m)".to_string())
     } else {
         (format!("(dξ/dt)/{unit} (1/s)"), format!("ξ/{unit}"))
     };
-    let mut top = LinePlot::new(title, "t (s)", &format!("{vlab}, 10 × fe (MN)"));
-    top.series
-        .push(Series::line(vlab.clone(), t.clone(), pick(&ts.velocity[0], scale)).with_colour(0));
+    let mut top = LinePlot::new(title, "t (s)", &vlab);
+    top.y2_label = "fₑ (MN)".into();
     top.series.push(
-        Series::line(
-            "10 × fe (MN)",
-            t.clone(),
-            pick(&ts.excitation[0], 10.0 / 1e6),
-        )
-        .with_colour(2)
-        .with_stroke(Stroke::Dashed),
+        Series::line(format!("{vlab}, left"), t.to_vec(), velocity)
+            .with_colour(colour::VELOCITY)
+            .with_column(vlab.clone()),
+    );
+    top.series.push(
+        Series::line("fₑ (MN), right", t.to_vec(), excitation_mn)
+            .with_colour(colour::EXCITATION)
+            .with_stroke(Stroke::Dashed)
+            .on_right()
+            .with_column("fₑ (MN)"),
     );
     let mut bottom = LinePlot::new("", "t (s)", &xlab);
-    bottom
-        .series
-        .push(Series::line(xlab.clone(), t, pick(&ts.position[0], scale)).with_colour(1));
+    bottom.series.push(
+        Series::line(xlab.clone(), t.to_vec(), position)
+            .with_colour(colour::DISPLACEMENT)
+            .with_column(xlab.clone()),
+    );
     bottom.legend = Legend::None;
     vec![top, bottom]
 }
@@ -322,10 +408,10 @@ pub fn build_3_20_21(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
         let cfg = HydraulicConfig::chapter_3_7_6(g, r, V0_LATCHING)?;
         let run = run_hydraulic(&sm, &cfg, 0, 1, &thermal(opts))?;
         let title = format!(
-            "Fig. {} — regular waves, R = {r}, G = {:.2}e-6 s/kg: P = {:.1} kW (chapter {p_ch})",
+            "Fig. {} — regular waves, R = {r}, G = {} s/kg: P = {} kW (chapter {p_ch})",
             &stem[3..].replace('_', "."),
-            g * 1e6,
-            run.summary.mean_power / 1e3
+            times_ten(g, -6, 2),
+            fmt_fixed(run.summary.mean_power / 1e3, 1)
         );
         out.push(FigureOutput {
             stem: stem.into(),
@@ -346,7 +432,8 @@ pub fn build_3_22_24(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     } else {
         vec![1.0, 2.0, 4.0, 8.0, 16.0]
     };
-    let ng = if opts.quick { 4 } else { 12 };
+    // 40 values on a log axis (11 % apart): the maxima are resolved, not vertices.
+    let ng = if opts.quick { 6 } else { 40 };
     let gs: Vec<f64> = (0..ng)
         .map(|k| 0.3e-6 * (20.0f64 / 0.3).powf(k as f64 / (ng - 1) as f64))
         .collect();
@@ -360,9 +447,10 @@ pub fn build_3_22_24(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
                 "Fig. {} — irregular waves Hs = 2 m, Te = {te} s, 30 min: P/Hs² against G",
                 &stem[3..].replace('_', ".")
             ),
-            "G × 10⁶ (s/kg)",
+            "G (×10⁻⁶ s/kg)",
             "P/Hs² (kW/m²)",
         );
+        p.x_scale = Scale::Log;
         for (i, (r, row)) in rs.iter().zip(&grid).enumerate() {
             p.series.push(
                 Series::line(
@@ -370,7 +458,8 @@ pub fn build_3_22_24(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
                     gs.iter().map(|g| g * 1e6).collect(),
                     row.iter().map(|s| s.mean_power / hs / hs / 1e3).collect(),
                 )
-                .with_colour(i),
+                .with_colour(colour::family(i))
+                .with_column(format!("P/Hs² (kW/m²), R = {r}")),
             );
         }
         out.push(FigureOutput::single(stem, p));
@@ -392,11 +481,11 @@ pub fn build_3_25_26(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
         let cfg = HydraulicConfig::chapter_3_7_6(g, r, V0_LATCHING)?;
         let run = run_hydraulic(&sm, &cfg, 0, 1, &thermal(opts))?;
         let title = format!(
-            "Fig. {} — irregular, Te = 9 s, R = {r}, G = {:.1}e-6 s/kg: P/Hs² = {:.2} kW/m² \
+            "Fig. {} — irregular, Hs = 2 m, Te = 9 s, R = {r}, G = {} s/kg: P/Hs² = {} kW/m² \
              (chapter {p_ch})",
             &stem[3..].replace('_', "."),
-            g * 1e6,
-            run.summary.mean_power / hs / hs / 1e3
+            times_ten(g, -6, 1),
+            fmt_fixed(run.summary.mean_power / hs / hs / 1e3, 2)
         );
         out.push(FigureOutput {
             stem: stem.into(),

@@ -1,6 +1,6 @@
 //! A demonstration in the layout of Fig. 3.20: the hemisphere (a = 5 m) with Coulomb damping
 //! of constant force Φ in the regular wave of §3.7.6 (A_w = 0.667 m, T = 9 s), computed by the
-//! `wec-time` Cummins solver with exact stick–slip (3.52), (3.92). Above: ξ' and 10 f_e (MN);
+//! `wec-time` Cummins solver with exact stick–slip (3.52), (3.92). Above: ξ' and f_e (MN);
 //! below: ξ. (The chapter's Fig. 3.20 uses the hydraulic PTO, whose Φ follows the gas
 //! pressures; a constant Φ shows the same stick–slip mechanics.)
 
@@ -10,8 +10,9 @@ use wec_time::{
     CoulombPto, MemoryFunctions, MemoryOptions, Simulation, SimulationConfig, WaveInput,
 };
 
+use super::fig3_15_26::kinematics_panels;
 use super::FigureOptions;
-use crate::plot::{FigureOutput, Legend, LinePlot, Series, Stroke};
+use crate::plot::{fmt_fixed, FigureOutput};
 
 /// Coulomb force level of the demonstration [N].
 pub const FORCE: f64 = 1.5e5;
@@ -35,36 +36,19 @@ pub fn build(opts: &FigureOptions) -> Result<Vec<FigureOutput>> {
     let keep: Vec<usize> = (0..ts.len()).filter(|&k| ts.time[k] >= t0).collect();
     let t: Vec<f64> = keep.iter().map(|&k| ts.time[k]).collect();
     let v: Vec<f64> = keep.iter().map(|&k| ts.velocity[0][k]).collect();
-    let fe: Vec<f64> = keep
-        .iter()
-        .map(|&k| 10.0 * ts.excitation[0][k] / 1e6)
-        .collect();
+    let fe: Vec<f64> = keep.iter().map(|&k| ts.excitation[0][k] / 1e6).collect();
     let x: Vec<f64> = keep.iter().map(|&k| ts.position[0][k]).collect();
     let p_kw = r.summary.mean_pto_power / 1e3;
-    let mut top = LinePlot::new(
-        &format!(
-            "Coulomb damping Φ = {:.0} kN, R = 1, Aw = 0.667 m, T = 9 s: P = {p_kw:.1} kW",
-            FORCE / 1e3
-        ),
-        "t (s)",
-        "dξ/dt (m/s), 10 × fe (MN)",
+    // The layout and colours of Figs 3.20–3.21.
+    let title = format!(
+        "Coulomb damping Φ = {} kN, R = 1, Aw = 0.667 m, T = 9 s: P = {} kW",
+        fmt_fixed(FORCE / 1e3, 0),
+        fmt_fixed(p_kw, 1)
     );
-    top.legend = Legend::UpperRight;
-    top.series
-        .push(Series::line("dξ/dt (m/s)", t.clone(), v).with_colour(0));
-    top.series.push(
-        Series::line("10 × fe (MN)", t.clone(), fe)
-            .with_colour(1)
-            .with_stroke(Stroke::Dashed),
-    );
-    let mut bottom = LinePlot::new("", "t (s)", "ξ (m)");
-    bottom.legend = Legend::None;
-    bottom
-        .series
-        .push(Series::line("ξ (m)", t, x).with_colour(0));
+    let panels = kinematics_panels(&title, &t, v, fe, x, "");
     Ok(vec![FigureOutput {
         stem: "fig3_20_demo".into(),
-        panels: vec![top, bottom],
+        panels,
         size: (900, 800),
     }])
 }

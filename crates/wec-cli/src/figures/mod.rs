@@ -11,6 +11,9 @@ mod fig3_13;
 mod fig3_15_26;
 mod fig3_20_demo;
 
+/// The axis label of the dimensionless period T* = T√(g/a) (3.67).
+pub const T_STAR: &str = "T* = T√(g/a)";
+
 /// Options shared by all figures.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct FigureOptions {
