@@ -46,6 +46,8 @@ enum Command {
     Bem(cmd::bem::BemArgs),
     /// Convert hydrodynamic data between formats (WAMIT, NEMOH, AQWA, Capytaine .nc, JSON → JSON, WAMIT, .nc).
     Convert(cmd::convert::ConvertArgs),
+    /// Plot a file the tool writes (time series, hydrodynamic data, tables) as PNG or SVG.
+    Plot(cmd::plot::PlotArgs),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +68,7 @@ fn main() -> ExitCode {
         Command::Time(a) => cmd::time::run(a),
         Command::Bem(a) => cmd::bem::run(a),
         Command::Convert(a) => cmd::convert::run(a),
+        Command::Plot(a) => cmd::plot::run(a),
     };
     match result {
         Ok(report) => {

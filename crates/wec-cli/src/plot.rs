@@ -9,7 +9,7 @@
 //!
 //! - tick values on 1–2–5 steps with the decimals the step needs ("0.5, 1, 1.5" are "0.5,
 //!   1.0, 1.5"; "0, 50, 100" never "0.0"), a true minus sign, never "−0"; very large or small
-//!   values move a power of ten into the axis label ("force (×10⁶ N)");
+//!   values move a power of ten into the axis label ("force (MN)", "A (×10⁶ kg)");
 //! - every tick label inside the image (margins are measured from the labels' text size);
 //! - legend swatches drawn with the series' own dash pattern, width and marker;
 //! - the legend placed where it covers the fewest data, with headroom added to an automatic
@@ -758,7 +758,7 @@ fn linear_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
     let max_abs = at.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut exponent = None;
     let mut shift = 0;
-    if max_abs >= 1e5 || (max_abs > 0.0 && max_abs < 1e-3) {
+    if max_abs >= 1e4 || (max_abs > 0.0 && max_abs < 1e-3) {
         let e = max_abs.log10().floor() as i32;
         shift = e.div_euclid(3) * 3;
         exponent = Some(shift);
@@ -816,11 +816,29 @@ fn log_ticks(lo: f64, hi: f64) -> Ticks {
     }
 }
 
-/// The axis label with a power of ten moved in: `force (N)` → `force (×10⁶ N)`.
+/// The axis label with a power of ten moved in: `force (N)` → `force (MN)`, `A (kg)` → `A (×10⁶ kg)`.
 fn label_with_exponent(label: &str, exponent: Option<i32>) -> String {
     let Some(e) = exponent else {
         return label.to_string();
     };
+    // An SI prefix where the unit starts with a symbol that takes one: "(kN)", "(MW)".
+    if let (Some(i), true) = (label.rfind('('), label.ends_with(')')) {
+        let unit = &label[i + 1..label.len() - 1];
+        let prefixable = ["N", "W", "Pa", "J"].iter().any(|u| {
+            unit == *u || unit.starts_with(&format!("{u}·")) || unit.starts_with(&format!("{u}/"))
+        });
+        let prefix = match e {
+            -6 => Some("µ"),
+            -3 => Some("m"),
+            3 => Some("k"),
+            6 => Some("M"),
+            9 => Some("G"),
+            _ => None,
+        };
+        if let (true, Some(pre)) = (prefixable, prefix) {
+            return format!("{}({pre}{unit})", &label[..i]);
+        }
+    }
     let p = format!("×10{}", superscript(e));
     match (label.rfind('('), label.ends_with(')')) {
         (Some(i), true) => format!("{}({p} {}", &label[..i], &label[i + 1..]),
@@ -1168,6 +1186,10 @@ impl Layout {
             }
             out.push(q);
         }
+        let width = self.frame.right - self.frame.left;
+        if out.len() as f64 > 4.0 * width {
+            out = min_max_decimate(&out);
+        }
         out
     }
 
@@ -1373,6 +1395,42 @@ impl Layout {
         }
         Ok(())
     }
+}
+
+/// Reduce a dense polyline to, per pixel column, its first, lowest, highest and last points
+/// (in their order): the drawn envelope is unchanged, the point count bounded by the width.
+fn min_max_decimate(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < pts.len() {
+        let p = pts[k];
+        if !p.0.is_finite() {
+            out.push(p);
+            k += 1;
+            continue;
+        }
+        let col = p.0.floor();
+        let mut end = k + 1;
+        while end < pts.len() && pts[end].0.is_finite() && pts[end].0.floor() == col {
+            end += 1;
+        }
+        let run = &pts[k..end];
+        let (mut lo, mut hi) = (0, 0);
+        for (i, q) in run.iter().enumerate() {
+            if q.1 < run[lo].1 {
+                lo = i;
+            }
+            if q.1 > run[hi].1 {
+                hi = i;
+            }
+        }
+        let mut keep = vec![0, lo, hi, run.len() - 1];
+        keep.sort_unstable();
+        keep.dedup();
+        out.extend(keep.into_iter().map(|i| run[i]));
+        k = end;
+    }
+    out
 }
 
 /// Line width (logical pixels) of a series: thinner for dense data, whose thick lines merge.
@@ -1786,10 +1844,8 @@ mod tests {
         let t = linear_ticks(0.0, 3.2e6, 5);
         assert_eq!(t.exponent, Some(6));
         assert_eq!(t.labels, ["0", "1", "2", "3"]);
-        assert_eq!(
-            label_with_exponent("force (N)", t.exponent),
-            "force (×10⁶ N)"
-        );
+        assert_eq!(label_with_exponent("force (N)", t.exponent), "force (MN)");
+        assert_eq!(label_with_exponent("A (kg)", t.exponent), "A (×10⁶ kg)");
         let t = log_ticks(0.3f64.log10(), 20f64.log10());
         assert_eq!(t.labels, ["0.5", "1", "2", "5", "10", "20"]);
     }

@@ -242,7 +242,9 @@ fn figures_are_written_all_or_nothing() {
     }
     let csv = std::fs::read_to_string(dir.join("fig3_08.csv")).unwrap();
     assert!(
-        csv.starts_with("T* = T√(g/a),P/Pₘₐₓ, C* = 0.5,P/Pₘₐₓ, C* = 1.0,P/Pₘₐₓ, C* = 2.0\n"),
+        csv.starts_with(
+            "T* = T√(g/a),\"P/Pₘₐₓ, C* = 0.5\",\"P/Pₘₐₓ, C* = 1.0\",\"P/Pₘₐₓ, C* = 2.0\"\n"
+        ),
         "{}",
         &csv[..80]
     );

@@ -7,5 +7,6 @@ pub mod figures;
 pub mod freq;
 pub mod hydraulic;
 pub mod hydro;
+pub mod plot;
 pub mod run;
 pub mod time;
