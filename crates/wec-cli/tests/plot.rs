@@ -109,7 +109,8 @@ fn time_series_csv_of_a_hydraulic_run() {
         "velocities (m/s)",
         "forces (N)",
         "powers (W)",
-        "gas pressures (bar)",
+        "p1 (bar)",
+        "p2 (bar)",
     ] {
         assert!(panels.contains(&want), "{want} missing from {panels:?}");
     }
@@ -252,7 +253,7 @@ fn bad_input_exits_2_and_writes_nothing() {
     std::fs::write(&unknown, "1 2 3").unwrap();
     assert_error(
         &["plot", unknown.to_str().unwrap(), "--out", o],
-        "extension",
+        "not a recognised hydrodynamic data file",
     );
     let good = dir.join("good.csv");
     std::fs::write(&good, "x,y\n0,1\n1,2\n").unwrap();

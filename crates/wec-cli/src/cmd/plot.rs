@@ -3,8 +3,8 @@
 //! - a time-series CSV (`wec time --out`, `wec run` with `csv`): one panel per kind — wave
 //!   elevation, motions, velocities, forces, powers, gas pressures, temperatures — against t;
 //!   rotations and translations on two axes;
-//! - hydrodynamic data (HydroData JSON from `wec bem`, a Capytaine NetCDF `.nc`, a WAMIT run
-//!   given by its `.out`, `.1` or `.3` file): A(ω) with A(∞) marked, B(ω), |Γ(ω)| and the
+//! - hydrodynamic data in any format `wec_hydro::formats` reads (HydroData JSON from
+//!   `wec bem`, WAMIT `.out`/`.1`/prefix, NEMOH, AQWA `.AH1`, Capytaine `.nc`): A(ω) with A(∞) marked, B(ω), |Γ(ω)| and the
 //!   phase of Γ at the heading nearest 0, and the memory function g(t) (3.51), per DOF;
 //!   `--rao` adds the frequency-domain response |X|/A and power per A² of one DOF with a
 //!   linear damper (MODEL.md §2);
@@ -33,8 +33,8 @@ use crate::util::{non_negative, write_atomic};
 /// Arguments of `wec plot`.
 #[derive(Args, Debug)]
 pub struct PlotArgs {
-    /// The file to plot: a time-series CSV, any CSV with the x column first, hydrodynamic
-    /// data (HydroData `.json`, Capytaine `.nc`, WAMIT `.out`/`.1`/`.3`).
+    /// The file to plot: a time-series CSV, any CSV with the x column first, or hydrodynamic
+    /// data (HydroData `.json`, WAMIT `.out`/`.1`/prefix, NEMOH, AQWA `.AH1`, Capytaine `.nc`).
     pub file: PathBuf,
     /// Output image: `.png` or `.svg`.
     #[arg(long)]
@@ -125,9 +125,6 @@ pub fn run(a: &PlotArgs) -> Result<Report> {
     if let Some(c) = a.damping {
         non_negative("--damping", c)?;
     }
-    if !a.file.is_file() {
-        bail!("{}: no such file", a.file.display());
-    }
     check_output(&a.out, &a.file, kind)?;
     let ext = a
         .file
@@ -135,8 +132,12 @@ pub fn run(a: &PlotArgs) -> Result<Report> {
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase())
         .unwrap_or_default();
+    let mut notes = Vec::new();
     let (figure, what) = match ext.as_str() {
         "csv" => {
+            if !a.file.is_file() {
+                bail!("{}: no such file", a.file.display());
+            }
             let text = std::fs::read_to_string(&a.file)
                 .with_context(|| format!("reading {}", a.file.display()))?;
             let table = parse_csv(&text).with_context(|| format!("{}", a.file.display()))?;
@@ -147,7 +148,8 @@ pub fn run(a: &PlotArgs) -> Result<Report> {
             }
         }
         _ => {
-            let hydro = read_hydro(&a.file)?;
+            let (hydro, n) = read_hydro(&a.file)?;
+            notes = n;
             (hydro_figure(&hydro, a)?, "hydrodynamic data")
         }
     };
@@ -158,7 +160,7 @@ pub fn run(a: &PlotArgs) -> Result<Report> {
     };
     write_atomic(&a.out, &bytes)?;
     let panels: Vec<String> = figure.panels.iter().map(|p| p.y_label.clone()).collect();
-    Ok(Report::new(
+    let mut report = Report::new(
         json!({
             "input": a.file.display().to_string(),
             "kind": what,
@@ -175,7 +177,11 @@ pub fn run(a: &PlotArgs) -> Result<Report> {
             a.out.display(),
             bytes.len()
         ),
-    ))
+    );
+    for n in notes {
+        report.warn(n);
+    }
+    Ok(report)
 }
 
 /// A numeric table read from a CSV.
@@ -334,9 +340,9 @@ fn column_colour(name: &str, k: usize) -> usize {
         colour::VELOCITY
     } else if name.contains("excitation") {
         colour::EXCITATION
-    } else if name.starts_with("p1") {
+    } else if name.starts_with("p1") || name.starts_with("t1") {
         colour::P1
-    } else if name.starts_with("p2") {
+    } else if name.starts_with("p2") || name.starts_with("t2") {
         colour::P2
     } else if name.starts_with("machine_power") {
         colour::MACHINE_POWER
@@ -404,7 +410,13 @@ fn time_series(t: &Table, a: &PlotArgs) -> Result<FigureOutput> {
         } else {
             String::new()
         };
-        let mut p = LinePlot::new(&title, "t (s)", &format!("{} ({left_unit})", kind.title()));
+        // A panel of its own is named by its quantity ("p1 (bar)").
+        let y_label = if cols.len() == 1 && matches!(kind, Kind::Pressure | Kind::Temperature) {
+            format!("{} ({left_unit})", classify(&t.names[cols[0]]).1)
+        } else {
+            format!("{} ({left_unit})", kind.title())
+        };
+        let mut p = LinePlot::new(&title, "t (s)", &y_label);
         let mut used: Vec<usize> = Vec::new();
         for (k, &i) in cols.iter().enumerate() {
             let (_, q, u, _) = classify(&t.names[i]);
@@ -465,25 +477,23 @@ fn generic_csv(t: &Table, a: &PlotArgs) -> Result<FigureOutput> {
     })
 }
 
-/// Read hydrodynamic data by the file's extension.
-fn read_hydro(path: &Path) -> Result<HydroData> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        .unwrap_or_default();
-    let data = match ext.as_str() {
-        "json" => wec_hydro::read_hydro_json(path)?,
-        "nc" => wec_hydro::formats::netcdf::read_capytaine_nc(path)?,
-        "out" | "1" | "3" | "hst" => wec_hydro::wamit::read_wamit(&path.with_extension(""))?,
-        _ => bail!(
-            "{}: cannot tell what this file is from its extension; wec plot reads time-series \
-             and other CSV (.csv), HydroData JSON (.json), Capytaine NetCDF (.nc) and WAMIT \
-             output (.out, .1, .3)",
-            path.display()
-        ),
+/// Read hydrodynamic data in any format `wec_hydro::formats` knows, with its import checks
+/// run but never refusing (a plot is how one looks at doubtful data): their warnings and
+/// refusals are returned for the report.
+fn read_hydro(path: &Path) -> Result<(HydroData, Vec<String>)> {
+    let opts = wec_hydro::formats::ReadOptions {
+        force: true,
+        ..Default::default()
     };
-    Ok(data)
+    let (data, report) = wec_hydro::formats::read_checked(path, &opts)?;
+    let mut notes = report.warnings;
+    notes.extend(
+        report
+            .refusals
+            .into_iter()
+            .map(|r| format!("{r} (plotted anyway)")),
+    );
+    Ok((data, notes))
 }
 
 /// Units of A, B and Γ for a DOF pair: `(A, B, Γ)`.
