@@ -26,6 +26,33 @@ pub enum TimeError {
         /// The quantity that is not finite.
         what: String,
     },
+    /// The run grew without bound: the bodies' mechanical energy exceeded the divergence
+    /// bound (a margin over the energy the waves could have delivered, see
+    /// [`crate::solver`], "Divergence detection"); the run was stopped.
+    #[error(
+        "simulation diverged at step {step} (t = {t:.6} s): the mechanical energy of the bodies, \
+         {energy:.4e} J, exceeds {margin}× the energy the waves could have delivered by then \
+         plus the initial energy ({bound:.4e} J); the largest displacement is {displacement:.4e} \
+         ({dof}); likely cause: {cause}"
+    )]
+    Diverged {
+        /// Step index at which the bound was found exceeded.
+        step: usize,
+        /// Time [s] of that step.
+        t: f64,
+        /// Mechanical energy `½ ξ'ᵀ(M + A(∞))ξ' + ½ max(0, ξᵀKξ)` [J] at that step.
+        energy: f64,
+        /// The energy the waves could have delivered plus the initial energy [J].
+        bound: f64,
+        /// The margin over `bound` that was exceeded.
+        margin: f64,
+        /// The largest |displacement| [m or rad] at that step.
+        displacement: f64,
+        /// The DOF with that displacement and its unit (`"heave, m"`).
+        dof: String,
+        /// The likely cause, in words, with numbers.
+        cause: String,
+    },
     /// The PTO reported an invalid internal state (e.g. a negative gas volume).
     #[error("PTO state invalid at t = {t} s: {message}")]
     PtoState {

@@ -51,6 +51,25 @@
 //! coordinate is never integrated). The event search lengthens the step only where an
 //! event occurs. At most 16 events per step are processed (a warning is issued beyond).
 //!
+//! # Divergence detection
+//! An unstable model (a negative total stiffness, reactive control without a stabilising
+//! term, negative damping) grows exponentially; instead of running on to `10¹⁵⁰ m` the run
+//! stops with [`TimeError::Diverged`]. Every [`DIVERGENCE_CHECK_EVERY`] steps (and at the
+//! end) the mechanical energy of the bodies
+//! `E = ½ ξ'ᵀ (M + A(∞)) ξ' + ½ max(0, ξᵀ K ξ)` (K: hydrostatic, extra restoring and, for a
+//! linear PTO, its spring) is compared with the energy the waves could have delivered: no
+//! velocity history absorbs more than `P_max = Σ_i ⅛ F_iᴴ B(ω_i)⁻¹ F_i` on average ((3.37)
+//! for each component and DOF combination; B's eigenvalues below 10⁻⁹ of the largest are
+//! raised to that level), so for a passive PTO (dampers, positive springs, Coulomb, gas
+//! springs) `E(t) ≤ E(0) + P_max (t + T)` up to the start-up transient, which
+//! `T = window + 2π/ω_min` covers. The run is stopped when `E` exceeds
+//! [`DIVERGENCE_MARGIN`] times that bound: a margin of 10 in amplitude that a stable run
+//! never uses, while an exponentially growing one crosses it within a few e-folding times.
+//! The error names the step, the time, the energy, the bound, the largest displacement and
+//! the likely cause (a negative eigenvalue of the total stiffness; else the net energy the
+//! PTO has supplied; else the time step). Components whose force lies along a direction of
+//! zero damping (artificial data, `B = 0`) make the bound infinite: no detection.
+//!
 //! # Bookkeeping
 //! The absorbed power (3.28) `(f_e + f_r − K_h ξ) · ξ'`, the PTO power (3.29)
 //! `−f_PTO · ξ'` and the time held are integrated with the states, so the means over the
@@ -67,6 +86,42 @@ use crate::memory::{MemoryDiagnostics, MemoryFunctions, MemoryOptions};
 use crate::output::{Event, EventKind, SimulationResult, Summary, TimeSeries};
 use crate::pto::Pto;
 use crate::state_space::{FitOptions, Pole, StateSpaceRadiation};
+
+/// Steps between two divergence checks (module docs, "Divergence detection").
+pub const DIVERGENCE_CHECK_EVERY: usize = 16;
+
+/// Margin over the wave-energy bound beyond which a run is declared diverged (module docs).
+pub const DIVERGENCE_MARGIN: f64 = 100.0;
+
+/// Upper bound of the mean power the wave components can deliver to the bodies [W]:
+/// `Σ_i ⅛ F_iᴴ B(ω_i)⁻¹ F_i` ((3.37) for several DOFs), with `B`'s eigenvalues below
+/// `10⁻⁹` of its largest raised to that level; infinite when a force acts where `B = 0`.
+pub fn wave_power_bound(points: &[FrequencyPoint]) -> f64 {
+    let mut p = 0.0;
+    for pt in points {
+        let n = pt.force.len();
+        if pt.force.iter().all(|z| z.norm_sqr() == 0.0) {
+            continue;
+        }
+        let b = DMatrix::from_fn(n, n, |i, j| 0.5 * (pt.damping[(i, j)] + pt.damping[(j, i)]));
+        let e = b.symmetric_eigen();
+        let lmax = e.eigenvalues.iter().fold(0.0f64, |a, &x| a.max(x));
+        if !(lmax > 0.0 && lmax.is_finite()) {
+            return f64::INFINITY;
+        }
+        let floor = 1e-9 * lmax;
+        for j in 0..n {
+            let u = e.eigenvectors.column(j);
+            let (mut re, mut im) = (0.0, 0.0);
+            for i in 0..n {
+                re += u[i] * pt.force[i].re;
+                im += u[i] * pt.force[i].im;
+            }
+            p += (re * re + im * im) / (8.0 * e.eigenvalues[j].max(floor));
+        }
+    }
+    p
+}
 
 /// How the radiation memory force is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -196,6 +251,10 @@ pub struct Simulation {
     window: f64,
     state_space: Option<StateSpaceRadiation>,
     omega_max: f64,
+    /// `P_max` of [`wave_power_bound`] [W].
+    wave_power_bound: f64,
+    /// Transient allowance `T` of the divergence bound [s].
+    divergence_offset: f64,
 }
 
 fn check_matrix(name: &str, m: &DMatrix<f64>, n: usize) -> Result<(), TimeError> {
@@ -561,6 +620,15 @@ impl Simulation {
         };
         let avg_start_step = ((avg_start / dt).round() as usize).min(steps - 1);
 
+        let wave_power_bound = wave_power_bound(&points);
+        let omega_min = omegas.iter().copied().fold(f64::INFINITY, f64::min);
+        let divergence_offset = window
+            + if omega_min.is_finite() {
+                std::f64::consts::TAU / omega_min
+            } else {
+                0.0
+            };
+
         let labels = hydro.dof_labels();
         let rotational = hydro.dofs().iter().map(|d| d.mode.is_rotation()).collect();
         Ok(Simulation {
@@ -585,7 +653,15 @@ impl Simulation {
             window,
             state_space,
             omega_max,
+            wave_power_bound,
+            divergence_offset,
         })
+    }
+
+    /// Upper bound `P_max` [W] of the mean power the waves can deliver to the bodies
+    /// ([`wave_power_bound`]; used by the divergence detection).
+    pub fn wave_power_bound(&self) -> f64 {
+        self.wave_power_bound
     }
 
     /// Warnings of the set-up.
@@ -674,6 +750,10 @@ struct Runner<'a> {
     khyd: Vec<f64>,
     ainf: Vec<f64>,
     mcorr: Vec<f64>,
+    /// `M + A(∞)` (+ the PTO's added mass), row-major, for the divergence check.
+    meff: Vec<f64>,
+    /// Restoring matrix of the divergence check (hydrostatic + extra + linear PTO spring).
+    kdiv: Vec<f64>,
     coul: Option<Coul>,
     hist: Vec<Vec<f64>>,
     hpos: usize,
@@ -727,6 +807,15 @@ impl<'a> Runner<'a> {
             check_matrix("PTO added mass", &extra, n)?;
             meff += extra;
         }
+        let flat = |m: &DMatrix<f64>| (0..n * n).map(|q| m[(q / n, q % n)]).collect::<Vec<_>>();
+        let meff_flat = flat(&meff);
+        let mut kdiv = flat(&sim.stiffness);
+        if let Some((_, kp)) = pto.linear_coefficients() {
+            check_matrix("PTO stiffness", &kp, n)?;
+            for q in 0..n * n {
+                kdiv[q] += kp[(q / n, q % n)];
+            }
+        }
         let mut mcorr = vec![0.0; n * n];
         if let Radiation::Convolution(c) = &sim.rad {
             for q in 0..n * n {
@@ -743,7 +832,6 @@ impl<'a> Runner<'a> {
                 "the mass matrix M + A(∞) is singular".into(),
             ));
         }
-        let flat = |m: &DMatrix<f64>| (0..n * n).map(|q| m[(q / n, q % n)]).collect::<Vec<_>>();
         let minv = flat(&inv);
         let coul = match pto.coulomb() {
             None => None,
@@ -804,6 +892,8 @@ impl<'a> Runner<'a> {
             khyd: flat(&sim.hydrostatic),
             ainf: flat(&sim.a_inf),
             mcorr,
+            meff: meff_flat,
+            kdiv,
             coul,
             hist: vec![vec![0.0; 2 * (nw + 1)]; n],
             hpos: 0,
@@ -1251,6 +1341,105 @@ impl<'a> Runner<'a> {
         self.bufs = bufs;
     }
 
+    /// `½ ξ'ᵀ M_eff ξ' + ½ max(0, ξᵀ K ξ)` [J] (module docs, "Divergence detection").
+    fn mechanical_energy(&self, y: &[f64]) -> f64 {
+        let n = self.n;
+        let (mut kin, mut pot) = (0.0, 0.0);
+        for i in 0..n {
+            for j in 0..n {
+                kin += y[n + i] * self.meff[i * n + j] * y[n + j];
+                pot += y[i] * self.kdiv[i * n + j] * y[j];
+            }
+        }
+        0.5 * (kin + pot.max(0.0))
+    }
+
+    /// Stop the run with [`TimeError::Diverged`] when the mechanical energy at `step`
+    /// exceeds the margin over the wave-energy bound.
+    fn check_divergence(&self, step: usize, y: &[f64], e0: f64) -> Result<(), TimeError> {
+        let sim = self.sim;
+        let t = step as f64 * sim.dt;
+        let energy = self.mechanical_energy(y);
+        let bound = e0 + sim.wave_power_bound * (t + sim.divergence_offset);
+        if energy.is_nan() || energy <= DIVERGENCE_MARGIN * bound {
+            return Ok(());
+        }
+        let n = self.n;
+        let (mut q, mut xmax) = (0, 0.0f64);
+        for i in 0..n {
+            if y[i].abs() > xmax {
+                xmax = y[i].abs();
+                q = i;
+            }
+        }
+        Err(TimeError::Diverged {
+            step,
+            t,
+            energy,
+            bound,
+            margin: DIVERGENCE_MARGIN,
+            displacement: y[q],
+            dof: format!(
+                "{}, {}",
+                sim.labels[q],
+                if sim.rotational[q] { "rad" } else { "m" }
+            ),
+            cause: self.divergence_cause(y),
+        })
+    }
+
+    /// The likely cause of a divergence, in words with numbers.
+    fn divergence_cause(&self, y: &[f64]) -> String {
+        let n = self.n;
+        let sim = self.sim;
+        let k = DMatrix::from_fn(n, n, |i, j| {
+            0.5 * (self.kdiv[i * n + j] + self.kdiv[j * n + i])
+        });
+        let e = k.symmetric_eigen();
+        let (mut jmin, mut lmin) = (0, f64::INFINITY);
+        for (j, &l) in e.eigenvalues.iter().enumerate() {
+            if l < lmin {
+                lmin = l;
+                jmin = j;
+            }
+        }
+        let linear_pto = self.pto.linear_coefficients().is_some();
+        if lmin < 0.0 {
+            let u = e.eigenvectors.column(jmin);
+            let mut parts: Vec<(f64, usize)> = (0..n).map(|i| (u[i].abs(), i)).collect();
+            parts.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let along: Vec<String> = parts
+                .iter()
+                .filter(|(a, _)| *a > 0.1)
+                .map(|&(_, i)| format!("{} {:+.3}", sim.labels[i], u[i]))
+                .collect();
+            let what = if linear_pto {
+                "hydrostatic + extra restoring + PTO stiffness"
+            } else {
+                "hydrostatic + extra restoring"
+            };
+            return format!(
+                "the total stiffness ({what}) has a negative eigenvalue {lmin:.4e} N/m (N·m/rad \
+                 for rotations) along [{}]: the system is statically unstable and no damping \
+                 can hold it (make the total stiffness positive, e.g. a less negative PTO \
+                 stiffness)",
+                along.join(", ")
+            );
+        }
+        let w_pto = y[self.len - 2];
+        if w_pto < 0.0 {
+            return format!(
+                "the PTO has supplied {:.4e} J net to the bodies: reactive control or negative \
+                 damping without a stabilising term",
+                -w_pto
+            );
+        }
+        format!(
+            "a numerical instability: the time step dt = {} s may be too large for the fastest              dynamics of the model",
+            sim.dt
+        )
+    }
+
     fn run(&mut self) -> Result<SimulationResult, TimeError> {
         let sim = self.sim;
         let n = self.n;
@@ -1323,6 +1512,7 @@ impl<'a> Runner<'a> {
         let mut stats = (0.0f64, 0.0f64, 0usize);
         let mut max_x = vec![0.0f64; n];
         let mut max_v = vec![0.0f64; n];
+        let e0 = self.mechanical_energy(&y);
         for step in 0..=sim.steps {
             self.step = step;
             if step > 0 {
@@ -1388,6 +1578,9 @@ impl<'a> Runner<'a> {
             self.pto
                 .check_state(t1, &y[2 * n..2 * n + m])
                 .map_err(|message| TimeError::PtoState { t: t1, message })?;
+            if (step + 1) % DIVERGENCE_CHECK_EVERY == 0 || step + 1 == sim.steps {
+                self.check_divergence(step + 1, &y, e0)?;
+            }
         }
         let t0 = sim.avg_start_step as f64 * h;
         let t_end = sim.steps as f64 * h;
