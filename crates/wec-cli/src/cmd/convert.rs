@@ -70,8 +70,17 @@ pub fn run(a: &ConvertArgs) -> Result<Report> {
     };
     let (data, checks) = formats::read_checked(&a.input, &opts)
         .with_context(|| format!("reading {}", a.input.display()))?;
-    let files =
-        formats::encode(&data, &a.output, to).with_context(|| format!("converting to {to}"))?;
+    let files = if to == Format::BemioH5 {
+        // The complete BEMIO file: radiation IRF, state-space fit and excitation IRF
+        // (wec_time::bemio) with the coefficients.
+        let (data, td) = wec_time::bemio::bemio_time_domain(&data, &Default::default())
+            .with_context(|| format!("impulse responses for {}", a.output.display()))?;
+        let bytes = wec_hydro::formats::bemio::bemio_h5_bytes(&data, Some(&td))
+            .with_context(|| format!("converting to {to}"))?;
+        vec![(a.output.clone(), bytes)]
+    } else {
+        formats::encode(&data, &a.output, to).with_context(|| format!("converting to {to}"))?
+    };
     let written: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
     if files.len() == 1 {
         let (p, bytes) = &files[0];

@@ -7,7 +7,7 @@
 //! | [`Format::Nemoh`] | yes | no | a directory holding `Nemoh.cal`, or `Nemoh.cal` itself |
 //! | [`Format::Aqwa`] | yes | no | `.AH1` / `.LIS` |
 //! | [`Format::CapytaineNetcdf`] | yes ([`netcdf`]) | yes (CDF-2) | magic `CDF\x01`, `CDF\x02`; `\x89HDF` with `.nc` |
-//! | [`Format::BemioH5`] | not yet ([`bemio`]) | not yet | magic `\x89HDF` (`.h5`) |
+//! | [`Format::BemioH5`] | yes ([`bemio`]) | yes (coefficients here; with the IRFs and state space through `wec_time::bemio`, as `wec convert` does) | magic `\x89HDF` (`.h5`) |
 //!
 //! Magic bytes decide over the extension (a NetCDF file named `.json` is read as NetCDF).
 //! Every reader converts to this crate's conventions (SI units, time factor `exp(+iωt)`,
@@ -229,14 +229,6 @@ pub fn detect(path: &Path) -> Result<Format, HydroError> {
     Err(unknown("unknown content"))
 }
 
-fn not_built(path: &Path, format: Format) -> HydroError {
-    HydroError::Parse {
-        file: path.display().to_string(),
-        line: 0,
-        message: format!("the {format} format is not available in this build"),
-    }
-}
-
 /// Read any supported file without the import checks (see [`read`]).
 pub fn read_unchecked(path: &Path, opts: &ReadOptions) -> Result<HydroData, HydroError> {
     let format = detect(path)?;
@@ -284,7 +276,11 @@ pub fn read_unchecked(path: &Path, opts: &ReadOptions) -> Result<HydroData, Hydr
             own_density(&d)?;
             d
         }
-        Format::BemioH5 => return Err(not_built(path, format)),
+        Format::BemioH5 => {
+            let d = bemio::read_bemio_h5(path)?;
+            own_density(&d)?;
+            d
+        }
     };
     Ok(data)
 }
@@ -346,7 +342,12 @@ pub fn encode(
             path.to_path_buf(),
             netcdf::capytaine_nc_bytes(data)?,
         )]),
-        Format::BemioH5 => Err(not_built(path, format)),
+        // Coefficients only: the radiation IRF and state space need wec-time
+        // (`wec_time::bemio`, used by `wec convert`).
+        Format::BemioH5 => Ok(vec![(
+            path.to_path_buf(),
+            bemio::bemio_h5_bytes(data, None)?,
+        )]),
         Format::Nemoh | Format::Aqwa => Err(HydroError::Parse {
             file: path.display().to_string(),
             line: 0,
@@ -363,7 +364,7 @@ pub fn write(data: &HydroData, path: &Path, format: Format) -> Result<(), HydroE
         Format::HydroJson => crate::io::write_hydro_json(data, path),
         Format::Wamit => wamit_writer::write_wamit(data, &wamit_prefix(path)),
         Format::CapytaineNetcdf => netcdf::write_capytaine_nc(data, path),
-        Format::BemioH5 => Err(not_built(path, format)),
+        Format::BemioH5 => bemio::write_bemio_h5(data, path),
         Format::Nemoh | Format::Aqwa => Err(HydroError::Parse {
             file: path.display().to_string(),
             line: 0,
