@@ -76,7 +76,7 @@ fn main() {
         let sim = Simulation::with_memory(&h, &mem, &wave, &cfg).unwrap();
         let run = run_hydraulic(&sim, &hyd, 0, 1, &ThermalOptions::default()).unwrap();
         println!(
-            "{name}: {} runs in the Θ iteration, P = {:.6e} W, {} events",
+            "{name}: {} runs in the Θ iteration, P = {:.12e} W, {} events",
             run.thermal.history.len(),
             run.summary.mean_power,
             run.result.summary.events

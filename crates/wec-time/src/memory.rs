@@ -694,9 +694,39 @@ impl MemoryFunctions {
     }
 
     /// `g_ij(s)` at the times `s` [s] (Filon quadrature of (3.51)), one `n × n` matrix each
-    /// [kg/s², …].
+    /// [kg/s², …]. Times on the sampling grid `k · sample_dt` (to 10⁻¹² relative) take the
+    /// stored sample, which is the same quadrature (the solver's kernel at `dt = 0.1 s`,
+    /// `sample_dt = 0.05 s` needs no new evaluation).
     pub fn eval(&self, s: &[f64]) -> Vec<DMatrix<f64>> {
-        let v = self.eval_pairs(s, false);
+        let ns = self.samples.first().map_or(0, |v| v.len());
+        let dt = self.sample_dt;
+        let mut on_grid = vec![usize::MAX; s.len()];
+        let mut rest = Vec::new();
+        for (q, &t) in s.iter().enumerate() {
+            let j = (t / dt).round();
+            if j >= 0.0 && j < ns as f64 && (t - j * dt).abs() <= 1e-12 * t.abs().max(dt) {
+                on_grid[q] = j as usize;
+            } else {
+                rest.push(q);
+            }
+        }
+        let mut v: Vec<Vec<f64>> = vec![vec![0.0; s.len()]; self.pairs.len()];
+        if !rest.is_empty() {
+            let ts: Vec<f64> = rest.iter().map(|&q| s[q]).collect();
+            let w = self.eval_pairs(&ts, false);
+            for (p, wp) in w.iter().enumerate() {
+                for (k, &q) in rest.iter().enumerate() {
+                    v[p][q] = wp[k];
+                }
+            }
+        }
+        for (p, vp) in v.iter_mut().enumerate() {
+            for (q, &j) in on_grid.iter().enumerate() {
+                if j != usize::MAX {
+                    vp[q] = self.samples[p][j];
+                }
+            }
+        }
         self.to_matrices(&v, s.len())
     }
 

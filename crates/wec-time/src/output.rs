@@ -213,6 +213,11 @@ pub struct SimulationResult {
     pub warnings: Vec<Warning>,
     /// Final PTO internal states.
     pub final_pto_state: Vec<f64>,
+    /// PTO internal states at the start of the averaging window (whatever `record_every`).
+    pub averaging_start_pto_state: Vec<f64>,
+    /// Largest value of each PTO internal state at the step ends of the averaging window
+    /// (e.g. the largest HP pressure of the hydraulic PTO, whatever `record_every`).
+    pub pto_state_max: Vec<f64>,
     /// Stick–slip events in time order (at most the first 10⁶ are kept).
     pub events: Vec<Event>,
 }

@@ -1513,6 +1513,8 @@ impl<'a> Runner<'a> {
         let mut max_x = vec![0.0f64; n];
         let mut max_v = vec![0.0f64; n];
         let e0 = self.mechanical_energy(&y);
+        let mut z_start = y[2 * n..2 * n + m].to_vec();
+        let mut z_max = vec![f64::NEG_INFINITY; m];
         for step in 0..=sim.steps {
             self.step = step;
             if step > 0 {
@@ -1523,6 +1525,7 @@ impl<'a> Runner<'a> {
             self.k[0] = k0;
             if step == sim.avg_start_step {
                 acc_start.copy_from_slice(&y[l - 3..]);
+                z_start.copy_from_slice(&y[2 * n..2 * n + m]);
             }
             let t = step as f64 * h;
             if step >= sim.avg_start_step {
@@ -1532,6 +1535,9 @@ impl<'a> Runner<'a> {
                 for i in 0..n {
                     max_x[i] = max_x[i].max(y[i].abs());
                     max_v[i] = max_v[i].max(y[n + i].abs());
+                }
+                for (q, zq) in z_max.iter_mut().enumerate() {
+                    *zq = zq.max(y[2 * n + q]);
                 }
             }
             if step % sim.record_every == 0 || step == sim.steps {
@@ -1616,6 +1622,8 @@ impl<'a> Runner<'a> {
             },
             warnings,
             final_pto_state: y[2 * n..2 * n + m].to_vec(),
+            averaging_start_pto_state: z_start,
+            pto_state_max: z_max,
             events: std::mem::take(&mut self.event_log),
         })
     }

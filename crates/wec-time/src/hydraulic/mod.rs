@@ -30,7 +30,7 @@ pub use pto::{
     HydraulicPto, MotionStats, HYDRAULIC_STATES, STATE_ABSORBED_ENERGY, STATE_MACHINE_ENERGY,
     STATE_P1, STATE_P2, STATE_VOL1,
 };
-pub use results::{check_gas, RunSummary};
+pub use results::{check_gas, check_gas_pressures, RunSummary};
 pub use run::{run_hydraulic, run_once, summarise, HydraulicRun};
 pub use study::{
     brent_maximize, coulomb_grid, grid_r_g, hydraulic_power, optimize_control_g, optimize_g_for_r,

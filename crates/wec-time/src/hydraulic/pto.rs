@@ -37,7 +37,7 @@ use nalgebra::DMatrix;
 use super::circuit::HydraulicConfig;
 use super::error::HydraulicError;
 use super::gas::{GasCharge, GasState};
-use super::results::{check_gas, RunSummary};
+use super::results::{check_gas, check_gas_pressures, RunSummary};
 use crate::error::TimeError;
 use crate::pto::{CoulombElement, Pto};
 
@@ -323,9 +323,9 @@ impl Pto for HydraulicPto {
     }
 
     fn check_state(&self, t: f64, z: &[f64]) -> Result<(), String> {
-        check_gas(&self.config, &self.charge, t, z[STATE_VOL1]).map_err(|e| e.to_string())?;
         let c = &self.config;
         let (p1, p2) = (z[STATE_P1], z[STATE_P2]);
+        check_gas_pressures(c, t, z[STATE_VOL1], p1, p2).map_err(|e| e.to_string())?;
         if !(p1.is_finite() && p2.is_finite()) || p1 > c.max_pressure || p2 > c.max_pressure {
             return Err(format!(
                 "gas pressures {:.1} / {:.1} bar at t = {t:.1} s exceed the limit {} bar                  (gas-volume = {} m³ too small for the pressures reached)",

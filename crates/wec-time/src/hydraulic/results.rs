@@ -75,8 +75,20 @@ pub fn check_gas(
     t: f64,
     vol1: f64,
 ) -> Result<(), HydraulicError> {
+    let (p1, p2) = config.accumulators.pressures(charge, vol1);
+    check_gas_pressures(config, t, vol1, p1, p2)
+}
+
+/// As [`check_gas`] for given pressures `p1`, `p2` [Pa] (the states of the run, which follow
+/// the isentropes to ~10⁻⁷; no `powf`, so it can run after every step).
+pub fn check_gas_pressures(
+    config: &HydraulicConfig,
+    t: f64,
+    vol1: f64,
+    p1: f64,
+    p2: f64,
+) -> Result<(), HydraulicError> {
     let acc = &config.accumulators;
-    let (p1, p2) = acc.pressures(charge, vol1);
     let err = |which, p: f64, vol| HydraulicError::GasExhausted {
         which,
         time: t,

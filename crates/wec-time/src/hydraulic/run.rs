@@ -12,7 +12,7 @@
 
 use super::circuit::HydraulicConfig;
 use super::error::HydraulicError;
-use super::pto::{HydraulicPto, MotionStats, HYDRAULIC_STATES};
+use super::pto::{HydraulicPto, MotionStats, HYDRAULIC_STATES, STATE_P1};
 use super::results::RunSummary;
 use super::thermal::{solve_gas_charge, ThermalOptions, ThermalSolution};
 use crate::output::SimulationResult;
@@ -54,20 +54,14 @@ pub fn summarise(
     let z0: Vec<f64> = if t0 == 0.0 {
         pto.initial_state()
     } else {
-        let ts = &result.series;
-        let k = ts
-            .time
-            .iter()
-            .position(|&t| (t - t0).abs() <= 1e-9 * t0.max(1.0))
-            .ok_or_else(|| {
-                HydraulicError::Solver(format!(
-                    "the run recorded no sample at the start of the averaging window t = {t0} s: \
-                     record_every must divide the start step {}",
-                    (t0 / sim.dt()).round()
-                ))
-            })?;
-        (0..HYDRAULIC_STATES).map(|q| ts.pto_states[q][k]).collect()
+        result.averaging_start_pto_state.clone()
     };
+    if z0.len() != HYDRAULIC_STATES {
+        return Err(HydraulicError::Solver(format!(
+            "the run has {} PTO states, the hydraulic PTO {HYDRAULIC_STATES}",
+            z0.len()
+        )));
+    }
     let d = pto.dof();
     let motion = MotionStats {
         held_fraction: result.summary.held_fraction,
@@ -75,22 +69,13 @@ pub fn summarise(
         max_velocity: result.summary.max_velocity[d],
     };
     let mut s = pto.summary((t0, &z0), (t1, &result.final_pto_state), &motion)?;
-    // Largest HP pressure over the recorded samples of the window.
-    if let Some(ip1) = result
-        .series
-        .pto_output_names
-        .iter()
-        .position(|n| n == "p1_bar")
-    {
-        let ts = &result.series;
-        s.p1_max = ts
-            .time
-            .iter()
-            .zip(&ts.pto_outputs[ip1])
-            .filter(|(&t, _)| t >= t0)
-            .map(|(_, &p)| p * 1e5)
-            .fold(f64::NAN, f64::max);
-    }
+    // Largest HP pressure at the step ends of the window (the solver tracks every step,
+    // whatever is recorded).
+    s.p1_max = result
+        .pto_state_max
+        .get(STATE_P1)
+        .copied()
+        .unwrap_or(f64::NAN);
     Ok(s)
 }
 
