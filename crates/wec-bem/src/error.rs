@@ -53,24 +53,22 @@ impl BemError {
     }
 }
 
-/// `value` if finite and strictly positive, else [`BemError::OutOfRange`].
-pub fn require_positive(field: &str, value: f64) -> Result<f64, BemError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(BemError::out_of_range(field, value, "a finite number > 0"))
+impl From<wec_waves::RangeError> for BemError {
+    fn from(e: wec_waves::RangeError) -> Self {
+        BemError::OutOfRange {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
     }
 }
 
-/// `value` if at least `min`, else [`BemError::OutOfRange`].
+/// `value` if finite and strictly positive ([`wec_waves::range::positive`]).
+pub fn require_positive(field: &str, value: f64) -> Result<f64, BemError> {
+    Ok(wec_waves::range::positive(field, value)?)
+}
+
+/// `value` if at least `min` ([`wec_waves::range::count_at_least`]).
 pub fn require_count(field: &str, value: usize, min: usize) -> Result<usize, BemError> {
-    if value >= min {
-        Ok(value)
-    } else {
-        Err(BemError::out_of_range(
-            field,
-            value,
-            &format!("an integer ≥ {min}"),
-        ))
-    }
+    Ok(wec_waves::range::count_at_least(field, value, min)?)
 }

@@ -7,7 +7,6 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-mod case;
 mod cmd;
 mod figures;
 mod plot;

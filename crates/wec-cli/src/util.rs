@@ -1,35 +1,10 @@
-//! Argument validation and safe file output shared by the subcommands.
+//! Argument lists and safe file output shared by the subcommands (the range checks are the
+//! workspace's one set, [`wec_waves::range`]).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-
-/// A finite number strictly greater than zero, or an error naming the flag, value and range.
-pub fn positive(flag: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        bail!("{flag} = {v} is out of range: expected a finite number > 0")
-    }
-}
-
-/// A finite number ≥ 0.
-pub fn non_negative(flag: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        bail!("{flag} = {v} is out of range: expected a finite number >= 0")
-    }
-}
-
-/// Any finite number.
-pub fn finite(flag: &str, v: f64) -> Result<f64> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        bail!("{flag} = {v} is out of range: expected a finite number")
-    }
-}
+pub use wec_waves::range::{finite, positive};
 
 /// Parse a comma-separated list of positive finite numbers (`"0.1,0.2, 0.5"`).
 pub fn positive_list(flag: &str, s: &str) -> Result<Vec<f64>> {
@@ -47,7 +22,7 @@ pub fn positive_list(flag: &str, s: &str) -> Result<Vec<f64>> {
             let v: f64 = t.parse().map_err(|_| {
                 anyhow::anyhow!("{flag}: '{t}' is not a number (expected a comma-separated list of numbers > 0)")
             })?;
-            positive(flag, v)
+            Ok(positive(flag, v)?)
         })
         .collect()
 }
@@ -119,5 +94,47 @@ impl Drop for Staging {
         if !self.done {
             let _ = std::fs::remove_dir_all(&self.dir);
         }
+    }
+}
+
+/// Rename the library's field names in an error message to the command's flags: each
+/// `FIELD = ` at the start of the message or after a space becomes `FLAG = ` (the library
+/// validates once and names its fields; the command line knows the flags).
+pub fn flag_names(e: impl std::fmt::Display, table: &[(&str, &str)]) -> anyhow::Error {
+    let msg = e.to_string();
+    let mut out = String::with_capacity(msg.len() + 16);
+    let mut rest = msg.as_str();
+    'scan: while !rest.is_empty() {
+        let at_boundary = out.is_empty() || out.ends_with(' ');
+        if at_boundary {
+            for (field, flag) in table {
+                if let Some(tail) = rest.strip_prefix(&format!("{field} = ")) {
+                    out.push_str(flag);
+                    out.push_str(" = ");
+                    rest = tail;
+                    continue 'scan;
+                }
+            }
+        }
+        let c = rest.chars().next().expect("not empty");
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    anyhow::anyhow!(out)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn flag_names_renames_fields_at_word_starts_only() {
+        let t = [("te", "--te"), ("dt", "--dt")];
+        assert_eq!(
+            super::flag_names("invalid te = -1: must be", &t).to_string(),
+            "invalid --te = -1: must be"
+        );
+        assert_eq!(
+            super::flag_names("dt = 0 is out; gas_temperature = 3, rate = 1", &t).to_string(),
+            "--dt = 0 is out; gas_temperature = 3, rate = 1"
+        );
     }
 }

@@ -96,12 +96,18 @@ fn out_of_range(field: &str, value: f64, allowed: &str) -> FreqError {
     }
 }
 
-fn require_positive(field: &str, v: f64) -> Result<f64, FreqError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(out_of_range(field, v, "a finite number > 0"))
+impl From<wec_waves::RangeError> for FreqError {
+    fn from(e: wec_waves::RangeError) -> Self {
+        FreqError::OutOfRange {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
     }
+}
+
+fn require_positive(field: &str, v: f64) -> Result<f64, FreqError> {
+    Ok(wec_waves::range::positive(field, v)?)
 }
 
 /// A linear PTO `f = −C ẏ − K y` acting along `direction` in DOF space, `y = eᵀ ξ`

@@ -38,11 +38,7 @@ fn check_depth(depth: Depth) -> Result<Depth, HydroError> {
 }
 
 fn require_non_negative(field: &str, v: f64) -> Result<f64, HydroError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(HydroError::out_of_range(field, v, "a finite number >= 0"))
-    }
+    Ok(wec_waves::range::non_negative(field, v)?)
 }
 
 /// `ωk / (2ρg²D(kh))` [1/(kg·s)…]: the factor of the axisymmetric Haskind relation (3.40).

@@ -50,15 +50,17 @@ impl HydroError {
     }
 }
 
-/// Check that `value` is finite and strictly positive, else an [`HydroError::OutOfRange`].
-pub fn require_positive(field: &str, value: f64) -> Result<f64, HydroError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(HydroError::out_of_range(
-            field,
-            value,
-            "a finite number > 0",
-        ))
+impl From<wec_waves::RangeError> for HydroError {
+    fn from(e: wec_waves::RangeError) -> Self {
+        HydroError::OutOfRange {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
     }
+}
+
+/// Check that `value` is finite and strictly positive ([`wec_waves::range::positive`]).
+pub fn require_positive(field: &str, value: f64) -> Result<f64, HydroError> {
+    Ok(wec_waves::range::positive(field, value)?)
 }

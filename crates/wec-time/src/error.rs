@@ -86,22 +86,24 @@ impl TimeError {
     }
 }
 
-/// Check that `value` is finite and strictly positive, else [`TimeError::OutOfRange`] naming `field`.
-pub fn positive(field: &str, value: f64) -> Result<f64, TimeError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(TimeError::out_of_range(field, value, "a finite number > 0"))
+impl From<wec_waves::RangeError> for TimeError {
+    fn from(e: wec_waves::RangeError) -> Self {
+        TimeError::OutOfRange {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
     }
 }
 
-/// Check that `value` is finite, else [`TimeError::OutOfRange`] naming `field`.
+/// Check that `value` is finite and strictly positive ([`wec_waves::range::positive`]).
+pub fn positive(field: &str, value: f64) -> Result<f64, TimeError> {
+    Ok(wec_waves::range::positive(field, value)?)
+}
+
+/// Check that `value` is finite ([`wec_waves::range::finite`]).
 pub fn finite(field: &str, value: f64) -> Result<f64, TimeError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(TimeError::out_of_range(field, value, "a finite number"))
-    }
+    Ok(wec_waves::range::finite(field, value)?)
 }
 
 /// What a [`Warning`] is about, for programmatic checks.

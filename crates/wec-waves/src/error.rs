@@ -18,6 +18,9 @@ pub enum WavesError {
         /// Human-readable allowed range, e.g. `"finite and > 0 m"`.
         allowed: String,
     },
+    /// A value outside its allowed range (the shared check of [`crate::range`]).
+    #[error(transparent)]
+    Range(#[from] crate::range::RangeError),
     /// A tabulated spectrum is structurally invalid (too few points, non-increasing ω, …).
     #[error("invalid tabulated spectrum: {0}")]
     InvalidTable(String),
@@ -51,28 +54,15 @@ impl WavesError {
     }
 }
 
-/// Checks that `value` is finite and strictly positive.
+/// Checks that `value` is finite and strictly positive ([`crate::range::positive`], with the
+/// unit in the allowed range).
 pub(crate) fn require_positive(field: &str, value: f64, unit: &str) -> Result<f64, WavesError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(WavesError::invalid(
-            field,
-            value,
-            format!("finite and > 0 {unit}"),
-        ))
-    }
+    crate::range::positive(field, value)
+        .map_err(|e| WavesError::invalid(field, value, format!("{} {unit}", e.allowed)))
 }
 
-/// Checks that `value` is finite and non-negative.
+/// Checks that `value` is finite and non-negative ([`crate::range::non_negative`]).
 pub(crate) fn require_non_negative(field: &str, value: f64, unit: &str) -> Result<f64, WavesError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(WavesError::invalid(
-            field,
-            value,
-            format!("finite and >= 0 {unit}"),
-        ))
-    }
+    crate::range::non_negative(field, value)
+        .map_err(|e| WavesError::invalid(field, value, format!("{} {unit}", e.allowed)))
 }

@@ -7,8 +7,11 @@
 //! [`spectrum`] (the [`Spectrum`] trait, Pierson–Moskowitz in the chapter's form,
 //! Bretschneider, JONSWAP, tabulated/CSV, moments, Hs, Te, Tp, power per metre),
 //! [`components`] (discrete components, the chapter's 225-component grid, seeded
-//! realisations), [`elevation`] (recorded elevation and its Fourier decomposition), [`kinematics`] (particle velocity below the surface), [`rng`] (xoshiro256** seeded by SplitMix64), [`quadrature`] (adaptive
-//! Gauss–Kronrod used for the moments) and [`error`].
+//! realisations), [`elevation`] (recorded elevation and its Fourier decomposition),
+//! [`kinematics`] (particle velocity below the surface), [`rng`] (xoshiro256** seeded by
+//! SplitMix64), [`quadrature`] (adaptive Gauss–Kronrod used for the moments), [`sea`] (the one
+//! sea-state specification of the workspace), [`range`] (the one range check shared by all
+//! crates) and [`error`].
 
 #![warn(missing_docs)]
 
@@ -18,11 +21,15 @@ pub mod elevation;
 pub mod error;
 pub mod kinematics;
 pub mod quadrature;
+pub mod range;
 pub mod rng;
+pub mod sea;
 pub mod spectrum;
 
 pub use components::{discretise, discretise_with_phases, Discretisation, WaveComponents};
 pub use error::WavesError;
+pub use range::RangeError;
+pub use sea::{SeaState, SpectrumSpec};
 pub use spectrum::{Bretschneider, Jonswap, PiersonMoskowitz, Spectrum, Tabulated};
 
 /// Standard gravitational acceleration used by the chapter, g = 9.81 m/s² (MODEL.md §0).

@@ -158,7 +158,7 @@ pub fn run(a: &BemArgs) -> Result<Report> {
             let v: f64 = t
                 .parse()
                 .map_err(|_| anyhow::anyhow!("--heading: '{t}' is not a number (degrees)"))?;
-            finite("--heading", v).map(f64::to_radians)
+            Ok(finite("--heading", v)?.to_radians())
         })
         .collect::<Result<_>>()?;
     if headings.is_empty() {
@@ -338,7 +338,7 @@ fn parse_point(flag: &str, s: &str) -> Result<Point> {
 
 fn need(v: Option<f64>, flag: &str, body: &str) -> Result<f64> {
     match v {
-        Some(x) => positive(flag, x),
+        Some(x) => Ok(positive(flag, x)?),
         None => bail!("--body {body} needs {flag}"),
     }
 }

@@ -1,16 +1,39 @@
 //! Flag groups shared by `wec freq` and `wec time`: the body, the waves and the linear PTO.
+//! They only parse; the model is built by `wec_case` ([`wec_case::single::OneBody`],
+//! [`wec_waves::SeaState`]), which validates and names its fields, renamed here to flags.
 
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
-use wec_hydro::hemisphere::Hemisphere;
-use wec_hydro::{HydroData, Hydrodynamics, Mode};
-use wec_waves::components::{discretise, Discretisation, WaveComponents};
-use wec_waves::spectrum::{Bretschneider, Jonswap, PiersonMoskowitz, Spectrum, Tabulated};
+use wec_case::single::OneBody;
+use wec_hydro::Mode;
+use wec_waves::components::Discretisation;
+use wec_waves::{SeaState, SpectrumSpec};
 
-use crate::util::{finite, non_negative, positive};
+use crate::util::flag_names;
+
+/// Library field names of the body, waves and PTO and their flags.
+pub const FLAGS: [(&str, &str); 17] = [
+    ("radius", "--radius"),
+    ("density", "--density"),
+    ("period", "--period"),
+    ("amplitude", "--amplitude"),
+    ("hs", "--hs"),
+    ("te", "--te"),
+    ("tp", "--tp"),
+    ("gamma", "--gamma"),
+    ("omega_min", "--omega-min"),
+    ("omega_max", "--omega-max"),
+    ("count", "--components"),
+    ("damping", "--damping"),
+    ("stiffness", "--stiffness"),
+    ("extra mass", "--extra-mass"),
+    ("force", "--force"),
+    ("latching-r", "--latching-r"),
+    ("heading", "--heading"),
+];
 
 /// The floating body: the analytic hemisphere of `--radius`, or tabulated data `--hydro FILE`.
 #[derive(Args, Debug, Clone)]
@@ -35,47 +58,9 @@ pub struct BodyArgs {
     pub density: f64,
 }
 
-/// A hydrodynamic model chosen on the command line.
-pub enum Body {
-    /// The analytic hemisphere.
-    Hemisphere(Hemisphere),
-    /// Tabulated data read from a file.
-    Data(Box<HydroData>),
-}
-
-impl Body {
-    /// The model behind the trait.
-    pub fn hydro(&self) -> &dyn Hydrodynamics {
-        match self {
-            Body::Hemisphere(h) => h,
-            Body::Data(d) => d.as_ref(),
-        }
-    }
-
-    /// The hemisphere radius, if the body is the hemisphere.
-    pub fn radius(&self) -> Option<f64> {
-        match self {
-            Body::Hemisphere(h) => Some(h.radius()),
-            Body::Data(_) => None,
-        }
-    }
-
-    /// JSON description (for provenance in outputs).
-    pub fn describe(&self) -> Value {
-        match self {
-            Body::Hemisphere(h) => {
-                json!({"kind": "hemisphere", "radius": h.radius(), "density": h.density()})
-            }
-            Body::Data(d) => {
-                json!({"kind": "data", "source": d.source, "density": d.density, "dofs": d.n()})
-            }
-        }
-    }
-}
-
 impl BodyArgs {
     /// Build the body; `radius_override` replaces `--radius` (used by sizing optimisations).
-    pub fn build(&self, radius_override: Option<f64>) -> Result<Body> {
+    pub fn build(&self, radius_override: Option<f64>) -> Result<OneBody> {
         if let Some(path) = &self.hydro {
             let opts = wec_hydro::formats::ReadOptions {
                 force: self.force,
@@ -89,26 +74,13 @@ impl BodyArgs {
                     self.mode
                 );
             };
-            let one = d.select_dofs(|dof| dof.body == 0 && dof.mode == mode);
-            if one.n() != 1 {
-                bail!(
-                    "--hydro {}: the data have no {} DOF of the first body",
-                    path.display(),
-                    mode
-                );
-            }
-            return Ok(Body::Data(Box::new(one)));
+            return OneBody::data(&d, mode).with_context(|| format!("--hydro {}", path.display()));
         }
-        let density = positive("--density", self.density)?;
-        let radius = match radius_override.or(self.radius) {
-            Some(r) => positive("--radius", r)?,
-            None => bail!("give --radius R (hemisphere radius in m) or --hydro FILE"),
+        let Some(radius) = radius_override.or(self.radius) else {
+            wec_waves::range::positive("--density", self.density)?;
+            bail!("give --radius R (hemisphere radius in m) or --hydro FILE");
         };
-        Ok(Body::Hemisphere(Hemisphere::new(
-            radius,
-            density,
-            wec_waves::GRAVITY,
-        )?))
+        OneBody::hemisphere(radius, self.density).map_err(|e| flag_names(e, &FLAGS))
     }
 }
 
@@ -167,103 +139,53 @@ pub struct WaveArgs {
     pub seed: u64,
 }
 
-/// A sea state chosen on the command line.
-pub enum Sea {
-    /// A regular wave.
-    Regular {
-        /// Angular frequency ω [rad/s].
-        omega: f64,
-        /// Amplitude A_w [m].
-        amplitude: f64,
-    },
-    /// An irregular sea and its discretisation.
-    Irregular {
-        /// The spectrum.
-        spectrum: Box<dyn Spectrum>,
-        /// Its seeded components.
-        components: WaveComponents,
-    },
-}
-
 impl WaveArgs {
-    /// True when an irregular sea was asked for.
-    pub fn is_irregular(&self) -> bool {
-        self.spectrum.is_some()
-    }
-
     fn need(flag: &str, v: Option<f64>, what: &str) -> Result<f64> {
-        match v {
-            Some(x) => positive(flag, x),
-            None => bail!("{flag} is required for {what}"),
-        }
+        v.with_context(|| format!("{flag} is required for {what}"))
     }
 
-    /// The spectrum, when irregular.
-    pub fn spectrum(&self) -> Result<Option<Box<dyn Spectrum>>> {
+    /// Build the sea state (validated by [`SeaState`]; errors name the flags).
+    pub fn sea(&self) -> Result<SeaState> {
         let Some(kind) = self.spectrum else {
-            return Ok(None);
+            let t = Self::need(
+                "--period",
+                self.period,
+                "a regular wave (or give --spectrum)",
+            )?;
+            let a = Self::need("--amplitude", self.amplitude, "a regular wave")?;
+            return SeaState::regular(t, a, 0.0).map_err(|e| flag_names(e, &FLAGS));
         };
-        let s: Box<dyn Spectrum> = match kind {
-            SpectrumKind::Pm => {
-                let hs = Self::need("--hs", self.hs, "--spectrum pm")?;
-                let te = Self::need("--te", self.te, "--spectrum pm")?;
-                Box::new(PiersonMoskowitz::new(hs, te)?)
-            }
-            SpectrumKind::Bretschneider => {
-                let hs = Self::need("--hs", self.hs, "--spectrum bretschneider")?;
-                let tp = Self::need("--tp", self.tp, "--spectrum bretschneider")?;
-                Box::new(Bretschneider::new(hs, tp)?)
-            }
-            SpectrumKind::Jonswap => {
-                let hs = Self::need("--hs", self.hs, "--spectrum jonswap")?;
-                let tp = Self::need("--tp", self.tp, "--spectrum jonswap")?;
-                let gamma = finite("--gamma", self.gamma)?;
-                Box::new(Jonswap::new(hs, tp, gamma, 0.07, 0.09)?)
-            }
+        let spec = match kind {
+            SpectrumKind::Pm => SpectrumSpec::PiersonMoskowitz {
+                hs: Self::need("--hs", self.hs, "--spectrum pm")?,
+                te: Self::need("--te", self.te, "--spectrum pm")?,
+            },
+            SpectrumKind::Bretschneider => SpectrumSpec::Bretschneider {
+                hs: Self::need("--hs", self.hs, "--spectrum bretschneider")?,
+                tp: Self::need("--tp", self.tp, "--spectrum bretschneider")?,
+            },
+            SpectrumKind::Jonswap => SpectrumSpec::Jonswap {
+                hs: Self::need("--hs", self.hs, "--spectrum jonswap")?,
+                tp: Self::need("--tp", self.tp, "--spectrum jonswap")?,
+                gamma: self.gamma,
+            },
             SpectrumKind::Table => {
                 let Some(path) = &self.spectrum_file else {
                     bail!("--spectrum-file is required for --spectrum table");
                 };
-                Box::new(
-                    Tabulated::from_csv_path(path)
+                SpectrumSpec::Table(
+                    wec_waves::Tabulated::from_csv_path(path)
                         .with_context(|| format!("--spectrum-file {}", path.display()))?,
                 )
             }
         };
-        Ok(Some(s))
-    }
-
-    /// The discretisation: the chapter's rule or the user's band.
-    pub fn discretisation(&self) -> Result<Discretisation> {
-        match (self.omega_min, self.omega_max, self.components) {
+        let disc = match (self.omega_min, self.omega_max, self.components) {
             (Some(lo), Some(hi), Some(n)) => {
-                non_negative("--omega-min", lo)?;
-                positive("--omega-max", hi)?;
-                Ok(Discretisation::band(lo, hi, n)?)
+                Discretisation::band(lo, hi, n).map_err(|e| flag_names(e, &FLAGS))?
             }
-            _ => Ok(Discretisation::chapter()),
-        }
-    }
-
-    /// Build the sea state.
-    pub fn sea(&self) -> Result<Sea> {
-        if let Some(spectrum) = self.spectrum()? {
-            let components = discretise(spectrum.as_ref(), &self.discretisation()?, self.seed);
-            return Ok(Sea::Irregular {
-                spectrum,
-                components,
-            });
-        }
-        let t = Self::need(
-            "--period",
-            self.period,
-            "a regular wave (or give --spectrum)",
-        )?;
-        let a = Self::need("--amplitude", self.amplitude, "a regular wave")?;
-        Ok(Sea::Regular {
-            omega: std::f64::consts::TAU / t,
-            amplitude: a,
-        })
+            _ => Discretisation::chapter(),
+        };
+        SeaState::irregular(&spec, disc, self.seed, 0.0).map_err(|e| flag_names(e, &FLAGS))
     }
 
     /// JSON description of the wave inputs (provenance).
@@ -293,23 +215,18 @@ pub struct PtoArgs {
 }
 
 impl PtoArgs {
-    /// The damping in N·s/m, if given (C* needs the hemisphere radius and density).
-    pub fn damping(&self, body: &Body) -> Result<Option<f64>> {
+    /// The damping in N·s/m, if given (C* needs the hemisphere's radius and density, (3.67)).
+    pub fn damping(&self, body: &OneBody) -> Result<Option<f64>> {
         if let Some(c) = self.damping {
-            return Ok(Some(non_negative("--damping", c)?));
+            return Ok(Some(wec_waves::range::non_negative("--damping", c)?));
         }
         if let Some(cs) = self.damping_star {
-            let cs = non_negative("--damping-star", cs)?;
-            let Body::Hemisphere(h) = body else {
+            let cs = wec_waves::range::non_negative("--damping-star", cs)?;
+            let Some(h) = body.as_hemisphere() else {
                 bail!("--damping-star needs the hemisphere (--radius); give --damping instead");
             };
             return Ok(Some(cs * h.c_star_scale()));
         }
         Ok(None)
-    }
-
-    /// The stiffness K [N/m].
-    pub fn stiffness(&self) -> Result<f64> {
-        finite("--stiffness", self.stiffness)
     }
 }

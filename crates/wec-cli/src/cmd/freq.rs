@@ -1,16 +1,16 @@
-//! `wec freq`: frequency-domain response and power of a heaving body (MODEL.md §2, §4).
+//! `wec freq`: frequency-domain response and power of a heaving body (MODEL.md §2, §4). The
+//! flags build a one-body [`wec_case::Case`] that `wec_case` runs; this module formats.
 
 use anyhow::{bail, Result};
 use clap::Args;
 use serde_json::json;
-use wec_freq::{
-    capture_width, max_capture_width_heave, resonant_size, wave_power_per_metre, Device, FreqError,
-};
-use wec_hydro::hemisphere::Hemisphere;
+use wec_case::single::{self, OneBodyOptimize};
+use wec_case::{Domain, PtoDef, PtoKind, PtoOptimize};
+use wec_waves::SeaState;
 
-use super::common::{Body, BodyArgs, PtoArgs, Sea, WaveArgs};
+use super::common::{BodyArgs, PtoArgs, WaveArgs, FLAGS};
 use crate::report::Report;
-use crate::util::non_negative;
+use crate::util::flag_names;
 
 /// What `--optimize` may choose.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,6 +38,17 @@ fn parse_optimize(s: &str) -> Result<Optimize> {
     })
 }
 
+impl Optimize {
+    fn name(self) -> &'static str {
+        match self {
+            Optimize::DampingStiffness => "damping,stiffness",
+            Optimize::RadiusDamping => "radius,damping",
+            Optimize::ExtraMassDamping => "extra-mass,damping",
+            Optimize::Damping => "damping",
+        }
+    }
+}
+
 /// Arguments of `wec freq`.
 #[derive(Args, Debug)]
 pub struct FreqArgs {
@@ -55,96 +66,108 @@ pub struct FreqArgs {
     pub optimize: Option<String>,
 }
 
-/// Run `wec freq`.
-pub fn run(a: &FreqArgs) -> Result<Report> {
+/// The one-body case of the flags, its coefficients chosen (the flags door of `wec freq`).
+pub fn case(a: &FreqArgs) -> Result<(wec_case::Case, single::OneBody)> {
     let optimize = a.optimize.as_deref().map(parse_optimize).transpose()?;
-    let extra_mass = non_negative("--extra-mass", a.extra_mass)?;
-    let stiffness = a.pto.stiffness()?;
-    if a.waves.is_irregular() {
-        return irregular(a, optimize, extra_mass, stiffness);
-    }
+    let stiffness = wec_waves::range::finite("--stiffness", a.pto.stiffness)?;
     let sea = a.waves.sea()?;
-    let Sea::Regular { omega, amplitude } = sea else {
-        unreachable!("regular branch")
-    };
+    if let (SeaState::Irregular { .. }, Some(o)) = (&sea, optimize) {
+        if o != Optimize::Damping {
+            bail!(
+                "--optimize = '{}' is not available for irregular seas: expected damping",
+                o.name()
+            );
+        }
+    }
     // Sizing first: it decides the body.
     let mut radius_opt = None;
-    if optimize == Some(Optimize::RadiusDamping) {
+    if let (Some(Optimize::RadiusDamping), SeaState::Regular { omega, .. }) = (optimize, &sea) {
         if a.body.hydro.is_some() {
             bail!("--optimize radius,damping needs the analytic hemisphere, not --hydro");
         }
-        let density = crate::util::positive("--density", a.body.density)?;
-        let (r, _) = resonant_size(
-            |r| {
-                Hemisphere::new(r, density, wec_waves::GRAVITY)
-                    .map_err(|e| FreqError::Invalid(e.to_string()))
-            },
-            omega,
-            stiffness,
-            1e-3,
-            1e4,
-        )?;
-        radius_opt = Some(r);
+        let density = wec_waves::range::positive("--density", a.body.density)?;
+        radius_opt = Some(single::resonant_radius(*omega, stiffness, density)?);
     }
     let body = a.body.build(radius_opt)?;
-    let hydro = body.hydro();
-    let mut dev = Device::single(hydro, 0.0, stiffness);
-    dev.extra_mass[(0, 0)] = extra_mass;
-    match optimize {
+    let (pto_opt, damping) = match optimize {
         None => {
             let Some(c) = a.pto.damping(&body)? else {
-                bail!("give --damping C, --damping-star C* or --optimize ({OPTIMIZE_VALUES})");
+                if sea.is_regular() {
+                    bail!("give --damping C, --damping-star C* or --optimize ({OPTIMIZE_VALUES})");
+                }
+                bail!("give --damping C, --damping-star C* or --optimize damping");
             };
-            dev.ptos[0].damping = c;
+            (None, c)
         }
         Some(Optimize::Damping) | Some(Optimize::RadiusDamping) => {
-            dev.ptos[0].damping = dev.optimal_damping(omega, 0)?;
+            (Some(OneBodyOptimize::Pto(PtoOptimize::Damping)), 0.0)
         }
-        Some(Optimize::DampingStiffness) => {
-            let (c, k) = dev.optimal_reactive(omega, 0)?;
-            dev.ptos[0].damping = c;
-            dev.ptos[0].stiffness = k;
-        }
-        Some(Optimize::ExtraMassDamping) => {
-            let (m, c) = dev.optimal_extra_mass(omega, 0, 0)?;
-            dev.extra_mass[(0, 0)] += m;
-            dev.ptos[0].damping = c;
-        }
+        Some(Optimize::DampingStiffness) => (
+            Some(OneBodyOptimize::Pto(PtoOptimize::DampingStiffness)),
+            0.0,
+        ),
+        Some(Optimize::ExtraMassDamping) => (Some(OneBodyOptimize::ExtraMassDamping), 0.0),
+    };
+    let def = PtoDef {
+        kind: PtoKind::Linear,
+        optimize: match pto_opt {
+            Some(OneBodyOptimize::Pto(o)) => Some(o),
+            _ => None,
+        },
+    };
+    let mut case = body
+        .case(def, damping, stiffness, sea, Domain::Frequency)
+        .map_err(|e| flag_names(e, &FLAGS))?;
+    single::set_extra_mass(&mut case, a.extra_mass).map_err(|e| flag_names(e, &FLAGS))?;
+    wec_case::run::choose_pto_coefficients(&mut case)?;
+    if pto_opt == Some(OneBodyOptimize::ExtraMassDamping) {
+        single::optimise_extra_mass(&mut case)?;
     }
-    dev.validate()?;
-    let r = dev.respond(omega, amplitude)?;
-    let p_max = dev.power_max(omega, amplitude)?;
-    let p_wave = wave_power_per_metre(hydro, omega, amplitude);
-    let width = capture_width(hydro, r.power, omega, amplitude);
-    let x = r.displacement[0].norm();
-    let pto = &dev.ptos[0];
-    let c_star = body.radius().map(|_| match &body {
-        Body::Hemisphere(h) => pto.damping / h.c_star_scale(),
-        Body::Data(_) => f64::NAN,
-    });
+    Ok((case, body))
+}
+
+/// Run `wec freq`.
+pub fn run(a: &FreqArgs) -> Result<Report> {
+    let (case, body) = case(a)?;
+    if case.sea.is_regular() {
+        regular(a, &case, &body)
+    } else {
+        irregular(a, &case, &body)
+    }
+}
+
+fn regular(a: &FreqArgs, case: &wec_case::Case, body: &single::OneBody) -> Result<Report> {
+    let r = single::regular(case)?;
+    let (omega, amplitude) = (r.omega, r.amplitude);
+    let c_star = body.as_hemisphere().map(|h| r.damping / h.c_star_scale());
     let period = std::f64::consts::TAU / omega;
+    let x = r.displacement_amplitude;
     let text = format!(
         "omega = {omega:.6} rad/s (T = {period:.4} s), A_w = {amplitude} m{}\n\
          PTO damping C = {:.6e} N s/m{}, stiffness K = {:.6e} N/m, extra mass = {:.6e} kg\n\
          |X| = {x:.6} m (|X|/A_w = {:.6})\n\
          P = {:.6e} W, P_max = {}, P/P_max = {}\n\
-         wave power = {p_wave:.6e} W/m, capture width = {width:.4} m (L_max = 1/k = {:.4} m)\n",
+         wave power = {:.6e} W/m, capture width = {:.4} m (L_max = 1/k = {:.4} m)\n",
         body.radius()
             .map(|r| format!(", radius a = {r:.6} m"))
             .unwrap_or_default(),
-        pto.damping,
+        r.damping,
         c_star
             .map(|c| format!(" (C* = {c:.4})"))
             .unwrap_or_default(),
-        pto.stiffness,
-        dev.extra_mass[(0, 0)],
+        r.stiffness,
+        r.extra_mass,
         x / amplitude,
         r.power,
-        p_max.map(|p| format!("{p:.6e} W")).unwrap_or("n/a".into()),
-        p_max
+        r.power_max
+            .map(|p| format!("{p:.6e} W"))
+            .unwrap_or("n/a".into()),
+        r.power_max
             .map(|p| format!("{:.6}", r.power / p))
             .unwrap_or("n/a".into()),
-        max_capture_width_heave(hydro, omega),
+        r.wave_power_per_metre,
+        r.capture_width,
+        r.max_capture_width,
     );
     Ok(Report::new(
         json!({
@@ -152,16 +175,16 @@ pub fn run(a: &FreqArgs) -> Result<Report> {
             "period": period,
             "omega": omega,
             "amplitude": amplitude,
-            "damping": pto.damping,
+            "damping": r.damping,
             "damping_star": c_star,
-            "stiffness": pto.stiffness,
-            "extra_mass": dev.extra_mass[(0, 0)],
+            "stiffness": r.stiffness,
+            "extra_mass": r.extra_mass,
             "displacement_amplitude": x,
             "power": r.power,
-            "power_max": p_max,
-            "capture_width": width,
-            "max_capture_width": max_capture_width_heave(hydro, omega),
-            "wave_power_per_metre": p_wave,
+            "power_max": r.power_max,
+            "capture_width": r.capture_width,
+            "max_capture_width": r.max_capture_width,
+            "wave_power_per_metre": r.wave_power_per_metre,
             "optimize": a.optimize,
             "inputs": {"body": body.describe(), "waves": a.waves.describe()},
         }),
@@ -169,53 +192,20 @@ pub fn run(a: &FreqArgs) -> Result<Report> {
     ))
 }
 
-fn irregular(
-    a: &FreqArgs,
-    optimize: Option<Optimize>,
-    extra_mass: f64,
-    stiffness: f64,
-) -> Result<Report> {
-    let body = a.body.build(None)?;
-    let hydro = body.hydro();
-    let Sea::Irregular {
+fn irregular(a: &FreqArgs, case: &wec_case::Case, body: &single::OneBody) -> Result<Report> {
+    let SeaState::Irregular {
         spectrum,
         components,
-    } = a.waves.sea()?
+        ..
+    } = &case.sea
     else {
         unreachable!("irregular branch")
     };
-    let mut dev = Device::single(hydro, 0.0, stiffness);
-    dev.extra_mass[(0, 0)] = extra_mass;
-    match optimize {
-        None => {
-            let Some(c) = a.pto.damping(&body)? else {
-                bail!("give --damping C, --damping-star C* or --optimize damping");
-            };
-            dev.ptos[0].damping = c;
-        }
-        Some(Optimize::Damping) => {
-            let (c, _) = dev.optimal_damping_irregular(&components, 0)?;
-            dev.ptos[0].damping = c;
-        }
-        Some(o) => bail!(
-            "--optimize = '{}' is not available for irregular seas: expected damping",
-            match o {
-                Optimize::DampingStiffness => "damping,stiffness",
-                Optimize::RadiusDamping => "radius,damping",
-                Optimize::ExtraMassDamping => "extra-mass,damping",
-                Optimize::Damping => "damping",
-            }
-        ),
-    }
-    dev.validate()?;
-    let p = dev.irregular_power(&components)?;
-    let depth = hydro.depth();
-    let flux = wec_waves::spectrum::wave_power_per_metre(
-        spectrum.as_ref(),
-        depth,
-        hydro.density(),
-        hydro.gravity(),
-    );
+    let s = wec_case::run::frequency(case)?;
+    let flux = wec_case::run::wave_power(case);
+    let pto = &case.system.ptos[0];
+    let extra_mass = case.extra_mass.as_ref().map_or(0.0, |m| m[(0, 0)]);
+    let power = s.power[0];
     let text = format!(
         "{} discretised into {} components ({:.4}..{:.4} rad/s)\n\
          PTO damping C = {:.6e} N s/m, K = {:.6e} N/m\n\
@@ -224,24 +214,24 @@ fn irregular(
         components.len(),
         components.omega.first().copied().unwrap_or(f64::NAN),
         components.omega.last().copied().unwrap_or(f64::NAN),
-        dev.ptos[0].damping,
-        dev.ptos[0].stiffness,
-        p.power,
-        p.displacement_std[0],
-        p.power / flux,
+        pto.damping,
+        pto.stiffness,
+        power,
+        s.std[0],
+        power / flux,
     );
     Ok(Report::new(
         json!({
             "radius": body.radius(),
             "spectrum": spectrum.describe(),
             "components": components.len(),
-            "damping": dev.ptos[0].damping,
-            "stiffness": dev.ptos[0].stiffness,
+            "damping": pto.damping,
+            "stiffness": pto.stiffness,
             "extra_mass": extra_mass,
-            "power": p.power,
-            "displacement_std": p.displacement_std[0],
+            "power": power,
+            "displacement_std": s.std[0],
             "wave_power_per_metre": flux,
-            "capture_width": p.power / flux,
+            "capture_width": power / flux,
             "optimize": a.optimize,
             "inputs": {"body": body.describe(), "waves": a.waves.describe()},
         }),

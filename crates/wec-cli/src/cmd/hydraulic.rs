@@ -1,25 +1,20 @@
 //! `wec time --pto hydraulic …`: the hydraulic PTO of §3.7 (MODEL.md §7) — ram, rectifying
 //! valves, HP/LP gas accumulators, machine flow q_m = G Sc² (p1 − p2) (3.97), Coulomb damping
 //! with latching (R ≥ 1), the Θ iteration to the target gas temperature, and the optimisation
-//! of the control parameter G.
+//! of the control parameter G. The flags give [`HydraulicParams`]; `wec_case` builds and runs
+//! the case; this module formats.
 
 use std::io::IsTerminal;
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use wec_time::hydraulic::{
-    optimize_control_g, run_hydraulic, GSearch, HydraulicConfig, HydraulicError, HydraulicRun,
-    ThermalOptions,
-};
-use wec_time::{
-    Averaging, MemoryFunctions, RadiationMethod, Simulation, SimulationConfig, TimeSeries,
-};
+use wec_case::hydraulic::{default_g_range, rename_fields, HydraulicParams, Machine};
+use wec_case::HydraulicSpec;
+use wec_time::TimeSeries;
 
-use super::common::Sea;
-use super::time::{wave_input, RadiationArg, RunSettings, TimeArgs};
+use super::time::TimeArgs;
 use crate::report::Report;
-use crate::util::{non_negative, positive};
 
 /// What `--optimize` may optimise.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,36 +57,51 @@ pub struct HydraulicArgs {
 }
 
 fn need(flag: &str, v: Option<f64>) -> Result<f64> {
-    match v {
-        Some(x) => Ok(x),
-        None => bail!("{flag} is required for --pto hydraulic"),
-    }
+    v.with_context(|| format!("{flag} is required for --pto hydraulic"))
 }
 
-/// Library errors name the fields by their flag names without the dashes; add them.
-fn flagged(e: HydraulicError) -> anyhow::Error {
-    const FLAGS: [&str; 10] = [
-        "ram-area",
-        "gas-mass-hp",
-        "gas-mass-lp",
-        "gas-volume",
-        "control-g",
-        "latching-r",
-        "gas-temperature",
-        "max-pressure",
-        "loss-k",
-        "fluid-inertia",
-    ];
-    let mut s = e.to_string();
-    for f in FLAGS {
-        if s.starts_with(&format!("{f} = ")) || s.contains(&format!(": {f} = ")) {
-            s = s.replacen(&format!("{f} = "), &format!("--{f} = "), 1);
-        }
+/// Library errors name the circuit's fields by the flag names without the dashes; add them.
+pub fn flagged(e: impl std::fmt::Display) -> anyhow::Error {
+    let s = rename_fields(&e.to_string(), |f| format!("--{f}"));
+    super::time::flagged(s)
+}
+
+impl HydraulicArgs {
+    /// The validated hydraulic PTO of the flags, release factor `latching_r`.
+    pub fn spec(&self, latching_r: f64) -> Result<HydraulicSpec> {
+        let optimize_g = match self.optimize {
+            None => None,
+            Some(OptimizeArg::ControlG) => Some(match self.control_g_range.as_slice() {
+                [] => default_g_range(),
+                [lo, hi] => (*lo, *hi),
+                other => bail!(
+                    "--control-g-range takes two values LO,HI (got {})",
+                    other.len()
+                ),
+            }),
+        };
+        let g = match (self.control_g, optimize_g) {
+            (Some(g), _) => g,
+            (None, Some(_)) => 1e-6,
+            (None, None) => {
+                bail!("--control-g is required for --pto hydraulic (or --optimize control-g)")
+            }
+        };
+        let params = HydraulicParams {
+            ram_area: need("--ram-area", self.ram_area)?,
+            gas_mass_hp: need("--gas-mass-hp", self.gas_mass_hp)?,
+            gas_mass_lp: need("--gas-mass-lp", self.gas_mass_lp)?,
+            gas_volume: need("--gas-volume", self.gas_volume)?,
+            machine: Machine::Controlled(g),
+            latching_r,
+            gas_temperature: self.gas_temperature,
+            max_pressure_bar: self.max_pressure,
+            loss_k: 0.0,
+            fluid_inertia: 0.0,
+            optimize_g,
+        };
+        params.build().map_err(flagged)
     }
-    if s.starts_with("dt = ") || s.starts_with("duration = ") {
-        s = format!("--{s}");
-    }
-    anyhow::anyhow!(s)
 }
 
 /// Every k-th sample of a series (for `--record-every` in the CSV).
@@ -122,156 +132,44 @@ fn decimate(ts: &TimeSeries, k: usize) -> TimeSeries {
 }
 
 /// Run `wec time --pto hydraulic`.
-pub fn run(a: &TimeArgs, h: &HydraulicArgs) -> Result<Report> {
-    if a.force.is_some() {
-        bail!("--force is for --pto coulomb (the hydraulic PTO's force is Sc (p1 − p2))");
-    }
-    if a.linear.damping.is_some() || a.linear.damping_star.is_some() {
-        bail!("--damping/--damping-star are for --pto linear or coulomb, not --pto hydraulic");
-    }
-    let body = a.body.build(None)?;
-    let hydro = body.hydro();
-    let sea = a.waves.sea()?;
-    let wave = wave_input(&sea);
-    let RunSettings {
-        dt,
-        duration,
-        memory_window,
-        ramp,
-    } = a.settings()?;
-    // The Θ iteration starts every run at its own mean gas state, so the default window is the
-    // whole run; `--average-from` behaves as for the other PTOs.
-    let averaging = match a.average_from {
-        Some(t) => Averaging::WholePeriodsAfter(non_negative("--average-from", t)?),
-        None => Averaging::From(0.0),
-    };
-    let mut config = HydraulicConfig::new(
-        need("--ram-area", h.ram_area)?,
-        need("--gas-mass-hp", h.gas_mass_hp)?,
-        need("--gas-mass-lp", h.gas_mass_lp)?,
-        need("--gas-volume", h.gas_volume)?,
-        match (h.control_g, h.optimize) {
-            (Some(g), _) => g,
-            (None, Some(OptimizeArg::ControlG)) => 1e-6,
-            (None, None) => {
-                bail!("--control-g is required for --pto hydraulic (or --optimize control-g)")
-            }
-        },
-    )
-    .map_err(flagged)?;
-    config = config
-        .with_latching(a.latching_r)
-        .and_then(|c| c.with_gas_temperature(h.gas_temperature))
-        .and_then(|c| {
-            positive("--max-pressure", h.max_pressure)
-                .map_err(|e| HydraulicError::out_of_range("max-pressure", e, "> 0 bar"))?;
-            c.with_max_pressure(h.max_pressure * 1e5)
-        })
-        .map_err(flagged)?;
-    let n = hydro.n_dofs();
-    let cfg = SimulationConfig {
-        dt,
-        duration,
-        radiation: match a.radiation {
-            RadiationArg::Convolution => RadiationMethod::Convolution,
-            RadiationArg::StateSpace => RadiationMethod::StateSpace,
-        },
-        memory_window,
-        ramp,
-        averaging,
-        // Every step: the summary needs the state at the start of the averaging window; the
-        // CSV is decimated to --record-every.
-        record_every: 1,
-        ..Default::default()
-    };
-    let memory = MemoryFunctions::compute(hydro, &cfg.memory).context("memory functions")?;
-    let sim = Simulation::with_memory(hydro, &memory, &wave, &cfg)
-        .map_err(|e| flagged(HydraulicError::Time(e)))?;
-    let thermal = ThermalOptions::default();
-    let mut optimisation = None;
-    let run: HydraulicRun = match h.optimize {
-        None => run_hydraulic(&sim, &config, 0, n, &thermal).map_err(flagged)?,
-        Some(OptimizeArg::ControlG) => {
-            let (lo, hi) = match h.control_g_range.as_slice() {
-                [] => {
-                    let d = GSearch::default();
-                    (d.g_lo, d.g_hi)
-                }
-                [lo, hi] => (
-                    positive("--control-g-range LO", *lo)?,
-                    positive("--control-g-range HI", *hi)?,
-                ),
-                other => bail!(
-                    "--control-g-range takes two values LO,HI (got {})",
-                    other.len()
-                ),
-            };
-            if lo >= hi {
-                bail!("--control-g-range = {lo},{hi} is out of range: expected LO < HI");
-            }
-            let tty = std::io::stderr().is_terminal();
-            let mut count = 0usize;
-            let m = optimize_control_g(
-                |g| {
-                    let c = config.with_control_g(g)?;
-                    let p = run_hydraulic(&sim, &c, 0, n, &thermal)?.summary.mean_power;
-                    count += 1;
-                    if tty {
-                        eprint!(
-                            "\rwec time: optimising control-g: run {count:3}, G = {g:.4e} s/kg, P = {:.4e} W   ",
-                            p
-                        );
-                    }
-                    Ok(p)
-                },
-                lo,
-                hi,
-                2e-3,
-            )
-            .map_err(flagged)?;
-            if tty {
-                eprintln!();
-            }
-            optimisation = Some(json!({"parameter": "control-g", "range": [lo, hi],
-                "evaluations": m.evaluations, "optimum": m.x, "rel_tol": 2e-3}));
-            config = config.with_control_g(m.x).map_err(flagged)?;
-            run_hydraulic(&sim, &config, 0, n, &thermal).map_err(flagged)?
+pub fn run(a: &TimeArgs) -> Result<Report> {
+    let (case, body) = a.case()?;
+    let tty = std::io::stderr().is_terminal();
+    let mut progress = |count: usize, g: f64, p: f64| {
+        if tty {
+            eprint!(
+                "\rwec time: optimising control-g: run {count:3}, G = {g:.4e} s/kg, P = {p:.4e} W   "
+            );
         }
     };
-    let s = &run.summary;
+    let tr = wec_case::run::simulate(&case, Some(&mut progress)).map_err(flagged)?;
+    let h = tr
+        .hydraulic
+        .as_ref()
+        .context("the case has no hydraulic PTO")?;
+    if tty && h.optimisation.is_some() {
+        eprintln!();
+    }
+    let s = &h.summary;
     if let Some(path) = &a.out {
         let mut buf = Vec::new();
-        decimate(&run.result.series, a.record_every).write_csv(&mut buf)?;
+        decimate(&tr.result.series, a.record_every).write_csv(&mut buf)?;
         crate::util::write_atomic(path, &buf)
             .with_context(|| format!("--out {}", path.display()))?;
     }
-    let g = config.machine.control_g().unwrap_or(f64::NAN);
-    let th = &run.thermal;
-    let waves = match &sea {
-        Sea::Regular { omega, amplitude } => format!(
-            "regular wave T = {:.4} s, A_w = {amplitude} m",
-            std::f64::consts::TAU / omega
-        ),
-        Sea::Irregular {
-            spectrum,
-            components,
-        } => format!(
-            "{} ({} components, seed {})",
-            spectrum.describe(),
-            components.len(),
-            a.waves.seed
-        ),
-    };
-    let rs = &run.result.summary;
+    let g = h.control_g;
+    let th = &h.thermal;
+    let rs = &tr.result.summary;
     let text = format!(
-        "{}\n{waves}, {} steps of {} s, averaged over [{:.1}, {:.1}] s\n\
+        "{}\n{}, {} steps of {} s, averaged over [{:.1}, {:.1}] s\n\
          mean absorbed power P (3.93–3.94) = {:.6e} W, mean machine power P_m = {:.6e} W \
          (σ(P_m)/P_m = {:.2} %)\n\
          mean p1 = {:.2} bar, mean p2 = {:.2} bar, mean gas temperatures {:.2} K (HP), {:.2} K \
          (LP); Θ iteration: {} runs{}\n\
          largest excursion = {:.4} m, held fraction = {:.4}, control G = {:.4e} s/kg, R = {}\n\
          energy balance (P − P_m − ΔU/Δt)/P = {:.2e}\n",
-        run.pto_describe(),
+        h.description,
+        case.sea.describe(),
         rs.steps,
         rs.dt,
         rs.averaging_start,
@@ -292,9 +190,13 @@ pub fn run(a: &TimeArgs, h: &HydraulicArgs) -> Result<Report> {
         s.max_displacement,
         s.held_fraction,
         g,
-        config.latching_r,
+        h.latching_r,
         s.energy_balance_error,
     );
+    let optimisation = h.optimisation.as_ref().map(|o| {
+        json!({"parameter": "control-g", "range": o.range,
+            "evaluations": o.evaluations, "optimum": o.optimum, "rel_tol": o.rel_tol})
+    });
     let mut report = Report::new(
         json!({
             "mean_power": s.mean_power,
@@ -305,7 +207,7 @@ pub fn run(a: &TimeArgs, h: &HydraulicArgs) -> Result<Report> {
             "max_displacement": s.max_displacement,
             "held_fraction": s.held_fraction,
             "control_g": g,
-            "latching_r": config.latching_r,
+            "latching_r": h.latching_r,
             "t1_mean": s.t1_mean,
             "t2_mean": s.t2_mean,
             "p1_max_bar": s.p1_max / 1e5,
@@ -324,25 +226,14 @@ pub fn run(a: &TimeArgs, h: &HydraulicArgs) -> Result<Report> {
             "averaging_start": rs.averaging_start,
             "averaging_end": rs.averaging_end,
             "events": rs.events,
-            "pto": run.pto_describe(),
+            "pto": h.description,
             "out": a.out.as_ref().map(|p| p.display().to_string()),
             "inputs": {"body": body.describe(), "waves": a.waves.describe()},
         }),
         text,
     );
-    for w in &run.result.warnings {
+    for w in &tr.result.warnings {
         report.warn(w.message.clone());
     }
     Ok(report)
-}
-
-trait Describe {
-    fn pto_describe(&self) -> String;
-}
-
-impl Describe for HydraulicRun {
-    fn pto_describe(&self) -> String {
-        use wec_time::Pto;
-        self.pto.describe()
-    }
 }

@@ -1,20 +1,20 @@
 //! `wec time`: time-domain (Cummins) simulation of a floating body (MODEL.md §4–5, §7;
 //! chapter (3.52), (3.61)–(3.62), (3.92)) with a linear or Coulomb-type PTO; and the memory
-//! function report behind `wec hydro hemisphere --irf`.
+//! function report behind `wec hydro hemisphere --irf`. The flags build a one-body
+//! [`wec_case::Case`] that `wec_case::run::simulate` runs; this module formats.
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
+use wec_case::single::OneBody;
+use wec_case::{Case, Domain, PtoDef, Radiation, TimeSettings};
 use wec_hydro::Hydrodynamics;
 use wec_time::memory::MemoryFunctions;
-use wec_time::{
-    Averaging, CoulombPto, LinearPto, MemoryOptions, Pto, RadiationMethod, Simulation,
-    SimulationConfig, WaveInput,
-};
+use wec_time::{MemoryOptions, RadiationMethod};
 
-use super::common::{Body, BodyArgs, PtoArgs, Sea, WaveArgs};
+use super::common::{BodyArgs, PtoArgs, WaveArgs, FLAGS};
 use crate::report::Report;
-use crate::util::{non_negative, positive};
+use crate::util::flag_names;
 
 /// Radiation model of the run.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,118 +86,102 @@ pub struct TimeArgs {
     pub record_every: usize,
 }
 
-/// The wave input of a sea state of the shared flags.
-pub fn wave_input(sea: &Sea) -> WaveInput {
-    match sea {
-        Sea::Regular { omega, amplitude } => WaveInput::regular(*amplitude, *omega, 0.0),
-        Sea::Irregular { components, .. } => WaveInput::Components(components.clone()),
-    }
-}
+/// Library field names of the time settings and their flags.
+pub const TIME_FLAGS: [(&str, &str); 5] = [
+    ("dt", "--dt"),
+    ("duration", "--duration"),
+    ("memory window", "--memory"),
+    ("averaging start", "--average-from"),
+    ("record_every", "--record-every"),
+];
 
-/// Build the linear or Coulomb PTO of the flags for `n` DOFs (acting on DOF 0, heave of
-/// the hemisphere).
-pub fn build_pto(a: &TimeArgs, body: &Body, n: usize) -> Result<Box<dyn Pto>> {
-    let on_dof0 = |c: f64, k: f64| -> Result<LinearPto> {
-        let mut cv = vec![0.0; n];
-        let mut kv = vec![0.0; n];
-        cv[0] = c;
-        kv[0] = k;
-        Ok(LinearPto::diagonal(&cv, &kv)?)
-    };
-    Ok(match a.pto_kind {
-        PtoKind::Linear => {
-            if a.force.is_some() {
-                bail!("--force is for --pto coulomb");
-            }
-            let Some(c) = a.linear.damping(body)? else {
-                bail!("give --damping C or --damping-star C* for the linear PTO (or --pto coulomb --force PHI)");
-            };
-            Box::new(on_dof0(c, a.linear.stiffness()?)?)
-        }
-        PtoKind::Coulomb => {
-            let Some(phi) = a.force else {
-                bail!("--force PHI (Coulomb force level in N) is required for --pto coulomb");
-            };
-            let phi = non_negative("--force", phi)?;
-            let mut p = CoulombPto::on_dof(n, 0, phi, a.latching_r).map_err(|e| {
-                anyhow::anyhow!("{}", e.to_string().replace("latching-r", "--latching-r"))
-            })?;
-            let c = a.linear.damping(body)?.unwrap_or(0.0);
-            let k = a.linear.stiffness()?;
-            if c != 0.0 || k != 0.0 {
-                p = p.with_linear(on_dof0(c, k)?)?;
-            }
-            Box::new(p)
-        }
-        PtoKind::Hydraulic => bail!("the hydraulic PTO is run by `wec time --pto hydraulic`"),
-    })
-}
-
-/// Validated step, duration and radiation settings shared by every PTO kind.
-pub struct RunSettings {
-    /// Time step [s].
-    pub dt: f64,
-    /// Simulated duration [s].
-    pub duration: f64,
-    /// Convolution window [s], if given.
-    pub memory_window: Option<f64>,
-    /// Ramp-in time [s], if given.
-    pub ramp: Option<f64>,
+/// Rename library fields to this command's flags.
+pub fn flagged(e: impl std::fmt::Display) -> anyhow::Error {
+    let table: Vec<(&str, &str)> = TIME_FLAGS.iter().chain(FLAGS.iter()).copied().collect();
+    flag_names(e, &table)
 }
 
 impl TimeArgs {
-    /// Check `--dt`, `--duration`, `--record-every`, `--memory` and `--ramp`.
-    pub fn settings(&self) -> Result<RunSettings> {
-        if self.record_every == 0 {
-            bail!("--record-every = 0 is out of range: expected an integer >= 1");
+    /// The time settings of the flags (validated by [`TimeSettings`]).
+    pub fn settings(&self) -> Result<TimeSettings> {
+        let mut ts = TimeSettings::new(self.dt, self.duration)
+            .and_then(|t| t.with_record_every(self.record_every))
+            .map_err(flagged)?
+            .with_radiation(match self.radiation {
+                RadiationArg::Convolution => Radiation::Convolution,
+                RadiationArg::StateSpace => Radiation::StateSpace,
+            });
+        if let Some(m) = self.memory {
+            ts = ts.with_memory_window(m).map_err(flagged)?;
         }
-        Ok(RunSettings {
-            dt: positive("--dt", self.dt)?,
-            duration: positive("--duration", self.duration)?,
-            memory_window: self.memory.map(|m| positive("--memory", m)).transpose()?,
-            ramp: self.ramp.map(|r| non_negative("--ramp", r)).transpose()?,
-        })
+        if let Some(r) = self.ramp {
+            ts = ts
+                .with_ramp(r)
+                .map_err(|e| flag_names(e, &[("ramp", "--ramp")]))?;
+        }
+        if let Some(t) = self.average_from {
+            ts = ts.with_average_from(t).map_err(flagged)?;
+        }
+        Ok(ts)
+    }
+
+    /// The one-body case of the flags (the flags door of `wec time`) and its body.
+    pub fn case(&self) -> Result<(Case, OneBody)> {
+        let body = self.body.build(None)?;
+        let sea = self.waves.sea()?;
+        let settings = self.settings()?;
+        let (kind, c, k) = match self.pto_kind {
+            PtoKind::Linear => {
+                if self.force.is_some() {
+                    bail!("--force is for --pto coulomb");
+                }
+                let Some(c) = self.linear.damping(&body)? else {
+                    bail!("give --damping C or --damping-star C* for the linear PTO (or --pto coulomb --force PHI)");
+                };
+                (wec_case::PtoKind::Linear, c, self.linear.stiffness)
+            }
+            PtoKind::Coulomb => {
+                let Some(phi) = self.force else {
+                    bail!("--force PHI (Coulomb force level in N) is required for --pto coulomb");
+                };
+                let kind = wec_case::PtoKind::coulomb(phi, self.latching_r).map_err(flagged)?;
+                let c = self.linear.damping(&body)?.unwrap_or(0.0);
+                (kind, c, self.linear.stiffness)
+            }
+            PtoKind::Hydraulic => {
+                if self.force.is_some() {
+                    bail!(
+                        "--force is for --pto coulomb (the hydraulic PTO's force is Sc (p1 − p2))"
+                    );
+                }
+                if self.linear.damping.is_some() || self.linear.damping_star.is_some() {
+                    bail!("--damping/--damping-star are for --pto linear or coulomb, not --pto hydraulic");
+                }
+                let spec = self.hydraulic.spec(self.latching_r)?;
+                (wec_case::PtoKind::Hydraulic(Box::new(spec)), 0.0, 0.0)
+            }
+        };
+        let def = PtoDef {
+            kind,
+            optimize: None,
+        };
+        let case = body
+            .case(def, c, k, sea, Domain::Time(settings))
+            .map_err(flagged)?;
+        Ok((case, body))
     }
 }
 
 /// Run `wec time`.
 pub fn run(a: &TimeArgs) -> Result<Report> {
     if a.pto_kind == PtoKind::Hydraulic {
-        return super::hydraulic::run(a, &a.hydraulic);
+        return super::hydraulic::run(a);
     }
-    let body = a.body.build(None)?;
-    let hydro = body.hydro();
-    let sea = a.waves.sea()?;
-    let wave = wave_input(&sea);
-    let RunSettings {
-        dt,
-        duration,
-        memory_window,
-        ramp,
-    } = a.settings()?;
-    let averaging = match a.average_from {
-        Some(t) => Averaging::WholePeriodsAfter(non_negative("--average-from", t)?),
-        None => Averaging::Auto,
-    };
-    let cfg = SimulationConfig {
-        dt,
-        duration,
-        radiation: match a.radiation {
-            RadiationArg::Convolution => RadiationMethod::Convolution,
-            RadiationArg::StateSpace => RadiationMethod::StateSpace,
-        },
-        memory_window,
-        ramp,
-        averaging,
-        record_every: a.record_every,
-        ..Default::default()
-    };
-    let n = hydro.n_dofs();
-    let pto = build_pto(a, &body, n)?;
-    let memory = MemoryFunctions::compute(hydro, &cfg.memory).context("memory functions")?;
-    let sim = Simulation::with_memory(hydro, &memory, &wave, &cfg).map_err(flag_names)?;
-    let res = sim.run(pto.as_ref()).context("time-domain run")?;
+    let (case, body) = a.case()?;
+    let tr = wec_case::run::simulate(&case, None).map_err(flagged)?;
+    let res = &tr.result;
     let s = &res.summary;
+    let n = case.system.assembly.n_dofs();
     if let Some(path) = &a.out {
         let mut buf = Vec::new();
         res.series.write_csv(&mut buf)?;
@@ -209,11 +193,8 @@ pub fn run(a: &TimeArgs) -> Result<Report> {
     } else {
         json!(s.max_displacement)
     };
-    let ss = sim.state_space().map(|f| {
-        json!({"order": f.order, "fit_error": f.fit_error, "stable": f.stable,
-               "max_pole": f.max_pole})
-    });
-    let d = sim.memory_diagnostics();
+    let ss = tr.state_space.as_ref().map(|f| json!(f));
+    let d = &tr.memory_diagnostics;
     let fd_text = s
         .frequency_domain_power
         .map(|p| {
@@ -224,34 +205,24 @@ pub fn run(a: &TimeArgs) -> Result<Report> {
             )
         })
         .unwrap_or_default();
+    let radiation = match a.radiation {
+        RadiationArg::Convolution => RadiationMethod::Convolution,
+        RadiationArg::StateSpace => RadiationMethod::StateSpace,
+    };
     let text = format!(
         "{} on {} DOF(s), {}, {} steps of {} s ({} s), radiation {:?} (memory window {} s)\n\
          averaged over [{:.2}, {:.2}] s:\n\
          mean PTO power (3.29) = {:.6e} W, mean absorbed power (3.28) = {:.6e} W, \
          std of PTO power = {:.6e} W\n\
          largest excursion = {} m, held fraction = {:.4}, stick-slip events = {}\n{fd_text}",
-        pto.describe(),
+        tr.pto_description,
         n,
-        match &sea {
-            Sea::Regular { omega, amplitude } => format!(
-                "regular wave T = {:.4} s, A_w = {amplitude} m",
-                std::f64::consts::TAU / omega
-            ),
-            Sea::Irregular {
-                spectrum,
-                components,
-            } => format!(
-                "{} ({} components, seed {})",
-                spectrum.describe(),
-                components.len(),
-                a.waves.seed
-            ),
-        },
+        case.sea.describe(),
         s.steps,
         s.dt,
         s.duration,
-        cfg.radiation,
-        sim.memory_window(),
+        radiation,
+        tr.memory_window,
         s.averaging_start,
         s.averaging_end,
         s.mean_pto_power,
@@ -283,11 +254,11 @@ pub fn run(a: &TimeArgs) -> Result<Report> {
                 RadiationArg::Convolution => "convolution",
                 RadiationArg::StateSpace => "state-space",
             },
-            "memory_window": sim.memory_window(),
+            "memory_window": tr.memory_window,
             "memory_decay_time": d.decay_time,
             "memory_suggested_window": d.suggested_window,
             "state_space": ss,
-            "pto": pto.describe(),
+            "pto": tr.pto_description,
             "out": a.out.as_ref().map(|p| p.display().to_string()),
             "inputs": {"body": body.describe(), "waves": a.waves.describe()},
         }),
@@ -297,23 +268,6 @@ pub fn run(a: &TimeArgs) -> Result<Report> {
         report.warn(w.message.clone());
     }
     Ok(report)
-}
-
-/// Library errors name the library fields; map those that are CLI flags.
-fn flag_names(e: wec_time::TimeError) -> anyhow::Error {
-    let s = e.to_string();
-    let s = if let Some(rest) = s.strip_prefix("dt = ") {
-        format!("--dt = {rest}")
-    } else if let Some(rest) = s.strip_prefix("duration = ") {
-        format!("--duration = {rest}")
-    } else if let Some(rest) = s.strip_prefix("memory window = ") {
-        format!("--memory = {rest}")
-    } else if let Some(rest) = s.strip_prefix("averaging start = ") {
-        format!("--average-from = {rest}")
-    } else {
-        s
-    };
-    anyhow::anyhow!(s)
 }
 
 /// The memory function g_r(t) (3.51) of a model and the reconstruction of A(ω) and B(ω) by

@@ -102,28 +102,22 @@ impl HydraulicError {
     }
 }
 
-/// `value` finite and `> 0`, else [`HydraulicError::OutOfRange`] naming `field`.
-pub(crate) fn positive(field: &str, value: f64) -> Result<f64, HydraulicError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(HydraulicError::out_of_range(
-            field,
-            value,
-            "a finite number > 0",
-        ))
+impl From<wec_waves::RangeError> for HydraulicError {
+    fn from(e: wec_waves::RangeError) -> Self {
+        HydraulicError::OutOfRange {
+            field: e.field,
+            value: e.value,
+            allowed: e.allowed,
+        }
     }
 }
 
-/// `value` finite and `≥ 0`, else [`HydraulicError::OutOfRange`] naming `field`.
+/// `value` finite and `> 0` ([`wec_waves::range::positive`]).
+pub(crate) fn positive(field: &str, value: f64) -> Result<f64, HydraulicError> {
+    Ok(wec_waves::range::positive(field, value)?)
+}
+
+/// `value` finite and `≥ 0` ([`wec_waves::range::non_negative`]).
 pub(crate) fn non_negative(field: &str, value: f64) -> Result<f64, HydraulicError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(HydraulicError::out_of_range(
-            field,
-            value,
-            "a finite number ≥ 0",
-        ))
-    }
+    Ok(wec_waves::range::non_negative(field, value)?)
 }

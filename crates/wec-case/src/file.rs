@@ -1,25 +1,33 @@
-//! Case files for `wec run CASE.toml` (schema in `docs/case-file.md`).
+//! Case files (schema in `docs/case-file.md`): TOML into a validated [`Case`].
 //!
 //! A case describes hydrodynamic sources, bodies (active modes, masses, hydrostatics), PTOs
 //! between two bodies or to the ground, moorings, the waves and the analysis (frequency or
 //! time domain). Parsing is strict: unknown keys, wrong types, unknown bodies or modes and
-//! physically invalid values are errors naming the case file and the line. Paths inside a
-//! case file are relative to the case file.
+//! physically invalid values are errors naming the case file and the line
+//! ([`CaseError::Input`]). Paths inside a case file are relative to the case file.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use anyhow::{anyhow, bail, Context, Result};
 use serde::Deserialize;
-use serde_json::Value;
 use toml::Spanned;
 use wec_freq::multibody::{AssemblyBuilder, BodyMass, BodySpec, Mooring, MultiBody};
 use wec_hydro::hemisphere::Hemisphere;
 use wec_hydro::wamit::{read_wamit_with, ExcitationKind, WamitOptions};
-use wec_hydro::{Dof, HydroData, Hydrodynamics, Mode};
-use wec_waves::components::{discretise, Discretisation, WaveComponents};
-use wec_waves::spectrum::{Bretschneider, Jonswap, PiersonMoskowitz, Spectrum, Tabulated};
+use wec_hydro::{Dof, Mode};
+use wec_waves::components::Discretisation;
+use wec_waves::range::{finite, non_negative, positive};
+use wec_waves::spectrum::Tabulated;
+use wec_waves::{SeaState, SpectrumSpec};
+
+use crate::error::CaseError;
+use crate::hydraulic::{default_g_range, rename_fields, HydraulicParams, Machine};
+use crate::model::{
+    Case, Domain, HydroSource, PtoDef, PtoKind, PtoOptimize, Radiation, TimeSettings,
+};
+
+type Result<T> = std::result::Result<T, CaseError>;
 
 // ---------------------------------------------------------------------------------------------
 // The TOML schema (deny_unknown_fields everywhere).
@@ -94,12 +102,31 @@ struct BodyToml {
 #[serde(deny_unknown_fields)]
 struct PtoToml {
     name: String,
+    kind: Option<String>,
     between: Option<Vec<String>>,
     body: Option<String>,
     mode: Option<String>,
     damping: Option<f64>,
     stiffness: Option<f64>,
     optimize: Option<String>,
+    // Coulomb / latching.
+    force: Option<f64>,
+    latching_r: Option<f64>,
+    // Hydraulic (§3.7).
+    ram_area: Option<f64>,
+    gas_mass_hp: Option<f64>,
+    gas_mass_lp: Option<f64>,
+    gas_volume: Option<f64>,
+    control_g: Option<f64>,
+    control_g_range: Option<[f64; 2]>,
+    gas_temperature: Option<f64>,
+    max_pressure: Option<f64>,
+    machine: Option<String>,
+    pelton_kt: Option<f64>,
+    motor_displacement: Option<f64>,
+    motor_speed: Option<f64>,
+    loss_k: Option<f64>,
+    fluid_inertia: Option<f64>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -140,91 +167,10 @@ struct AnalysisToml {
     duration: Option<f64>,
     ramp: Option<f64>,
     radiation: Option<String>,
+    memory: Option<f64>,
+    average_from: Option<f64>,
+    record_every: Option<usize>,
     csv: Option<String>,
-}
-
-// ---------------------------------------------------------------------------------------------
-// The resolved case.
-
-/// How a PTO's coefficients are chosen before the run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PtoOptimize {
-    /// The damping that maximises its power with its stiffness fixed (MODEL.md §2 `C_opt`; an
-    /// irregular sea: the best constant C for the sea state, (3.63)).
-    Damping,
-    /// The reactive optimum (C, K) (3.34–3.35), regular waves only.
-    DampingStiffness,
-}
-
-/// The waves of a case.
-pub enum Waves {
-    /// A regular wave.
-    Regular {
-        /// ω [rad/s].
-        omega: f64,
-        /// Amplitude A_w [m].
-        amplitude: f64,
-    },
-    /// An irregular sea.
-    Irregular {
-        /// The spectrum.
-        spectrum: Box<dyn Spectrum>,
-        /// Its discretisation into seeded components.
-        components: WaveComponents,
-    },
-}
-
-/// The radiation force model of a time-domain run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Radiation {
-    /// Direct convolution with the memory functions (3.43), (3.82).
-    Convolution,
-    /// A state-space fit of the memory functions.
-    StateSpace,
-}
-
-/// Time-domain settings.
-#[derive(Clone, Debug)]
-pub struct TimeSettings {
-    /// Time step [s].
-    pub dt: f64,
-    /// Duration [s].
-    pub duration: f64,
-    /// Ramp of the excitation [s] (statistics are taken after it).
-    pub ramp: f64,
-    /// Radiation model.
-    pub radiation: Radiation,
-    /// Optional CSV of the time series (path resolved against the case file).
-    pub csv: Option<PathBuf>,
-}
-
-/// Frequency or time domain.
-#[derive(Clone, Debug)]
-pub enum Domain {
-    /// Frequency domain (3.74–3.77, (3.63)).
-    Frequency,
-    /// Time domain (3.84–3.85).
-    Time(TimeSettings),
-}
-
-/// A fully resolved, validated case.
-pub struct Case {
-    /// The case file.
-    pub path: PathBuf,
-    /// Title, if given.
-    pub title: Option<String>,
-    /// The linear system (assembly, PTOs, moorings, heading).
-    pub system: MultiBody,
-    /// Per PTO: how to choose its coefficients (in PTO order).
-    pub optimize: Vec<Option<PtoOptimize>>,
-    /// The waves.
-    pub waves: Waves,
-    /// The analysis.
-    pub domain: Domain,
-    /// Body-to-body hydrodynamic coupling.
-    pub coupling: bool,
-    /// Provenance of the hydrodynamic sources.
-    pub sources: Value,
 }
 
 /// Line (1-based) of a byte offset in `text`.
@@ -239,81 +185,54 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn at<T>(&self, s: &Spanned<T>) -> String {
-        format!(
-            "{}:{}",
-            self.file.display(),
-            line_of(self.text, s.span().start)
-        )
+    fn line<T>(&self, s: &Spanned<T>) -> usize {
+        line_of(self.text, s.span().start)
     }
-    fn err<T>(&self, s: &Spanned<T>, msg: impl std::fmt::Display) -> anyhow::Error {
-        anyhow!("{}: {msg}", self.at(s))
+    fn err<T>(&self, s: &Spanned<T>, msg: impl std::fmt::Display) -> CaseError {
+        self.err_line(self.line(s), msg)
     }
-    fn file_err(&self, msg: impl std::fmt::Display) -> anyhow::Error {
-        anyhow!("{}: {msg}", self.file.display())
+    fn err_line(&self, line: usize, msg: impl std::fmt::Display) -> CaseError {
+        CaseError::Input {
+            file: self.file.to_path_buf(),
+            line: Some(line),
+            message: msg.to_string(),
+        }
     }
-}
-
-fn parse_mode(s: &str) -> Result<Mode> {
-    Mode::parse(s)
-        .ok_or_else(|| anyhow!("mode '{s}' is not one of surge, sway, heave, roll, pitch, yaw"))
-}
-
-fn positive(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        bail!("{field} = {v} is out of range: expected a finite number > 0")
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        bail!("{field} = {v} is out of range: expected a finite number >= 0")
-    }
-}
-
-fn finite(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        bail!("{field} = {v} is out of range: expected a finite number")
-    }
-}
-
-/// A loaded hydrodynamic source.
-enum Source {
-    Model(Arc<dyn Hydrodynamics>),
-    Data(Box<HydroData>),
-}
-
-impl Source {
-    fn hydro(&self) -> &dyn Hydrodynamics {
-        match self {
-            Source::Model(m) => m.as_ref(),
-            Source::Data(d) => d.as_ref(),
+    fn file_err(&self, msg: impl std::fmt::Display) -> CaseError {
+        CaseError::Input {
+            file: self.file.to_path_buf(),
+            line: None,
+            message: msg.to_string(),
         }
     }
 }
 
+/// A mode name (`surge`, …, `yaw`).
+pub fn parse_mode(s: &str) -> std::result::Result<Mode, CaseError> {
+    Mode::parse(s).ok_or_else(|| {
+        CaseError::Invalid(format!(
+            "mode '{s}' is not one of surge, sway, heave, roll, pitch, yaw"
+        ))
+    })
+}
+
 /// Read and resolve a case file.
 pub fn load(path: &Path) -> Result<Case> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read the case file {}", path.display()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError::Input {
+        file: path.to_path_buf(),
+        line: None,
+        message: format!("cannot read the case file: {e}"),
+    })?;
     parse(path, &text)
 }
 
 /// Resolve a case from its text (`path` locates relative paths and names errors).
 pub fn parse(path: &Path, text: &str) -> Result<Case> {
     let cx = Ctx { file: path, text };
-    let raw: CaseToml = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| line_of(text, s.start));
-        match line {
-            Some(l) => anyhow!("{}:{l}: {}", path.display(), e.message().trim()),
-            None => anyhow!("{}: {}", path.display(), e.message().trim()),
-        }
+    let raw: CaseToml = toml::from_str(text).map_err(|e| CaseError::Input {
+        file: path.to_path_buf(),
+        line: e.span().map(|s| line_of(text, s.start)),
+        message: e.message().trim().to_string(),
     })?;
     let base = path.parent().unwrap_or(Path::new("."));
     let resolve = |p: &str| -> PathBuf {
@@ -331,8 +250,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             "no [hydro.NAME] table: give at least one hydrodynamic source (wamit, json or hemisphere)",
         ));
     }
-    let mut sources: BTreeMap<String, (Source, String)> = BTreeMap::new();
-    let mut provenance = serde_json::Map::new();
+    let mut sources: BTreeMap<String, (HydroSource, String)> = BTreeMap::new();
+    let mut provenance = BTreeMap::new();
     for (name, h) in &raw.hydro {
         let hv = h.get_ref();
         let kinds = [
@@ -349,7 +268,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 format!("hydro '{name}': give exactly one of wamit = PREFIX, json = FILE, hemisphere = {{ radius = R }}"),
             ));
         }
-        let where_ = cx.at(h);
+        let hline = cx.line(h);
+        let at = |m: String| cx.err_line(hline, m);
         let (src, desc) = if let Some(prefix) = &hv.wamit {
             let Some(rho) = hv.density else {
                 return Err(cx.err(
@@ -357,8 +277,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                     format!("hydro '{name}': density is required for a WAMIT source (WAMIT's outputs are nondimensional)"),
                 ));
             };
-            let rho = positive(&format!("hydro '{name}' density"), rho)
-                .map_err(|e| anyhow!("{where_}: {e}"))?;
+            let rho =
+                positive(&format!("hydro '{name}' density"), rho).map_err(|e| at(e.to_string()))?;
             let excitation = match hv.excitation.as_deref() {
                 None | Some("total") => ExcitationKind::Total,
                 Some("froude-krylov") => ExcitationKind::FroudeKrylov,
@@ -374,7 +294,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 .gravity
                 .map(|g| positive(&format!("hydro '{name}' gravity"), g))
                 .transpose()
-                .map_err(|e| anyhow!("{where_}: {e}"))?;
+                .map_err(|e| at(e.to_string()))?;
             let p = resolve(prefix);
             let d = read_wamit_with(
                 &p,
@@ -385,9 +305,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                     excitation,
                 },
             )
-            .map_err(|e| anyhow!("{where_}: hydro '{name}': {e}"))?;
+            .map_err(|e| at(format!("hydro '{name}': {e}")))?;
             let desc = d.source.clone();
-            (Source::Data(Box::new(d)), desc)
+            (HydroSource::Data(Box::new(d)), desc)
         } else if let Some(file) = &hv.json {
             if hv.density.is_some() || hv.gravity.is_some() || hv.excitation.is_some() {
                 return Err(cx.err(
@@ -397,9 +317,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             }
             let p = resolve(file);
             let d = wec_hydro::io::read_hydro_json(&p)
-                .map_err(|e| anyhow!("{where_}: hydro '{name}': {e}"))?;
+                .map_err(|e| at(format!("hydro '{name}': {e}")))?;
             let desc = format!("HydroData JSON {} ({})", p.display(), d.source);
-            (Source::Data(Box::new(d)), desc)
+            (HydroSource::Data(Box::new(d)), desc)
         } else {
             let hemi = hv.hemisphere.as_ref().expect("checked above");
             if hv.excitation.is_some() {
@@ -411,14 +331,14 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             let rho = hv.density.unwrap_or(wec_waves::SEA_WATER_DENSITY);
             let g = hv.gravity.unwrap_or(wec_waves::GRAVITY);
             let m = Hemisphere::new(hemi.radius, rho, g)
-                .map_err(|e| anyhow!("{where_}: hydro '{name}': hemisphere {e}"))?;
+                .map_err(|e| at(format!("hydro '{name}': hemisphere {e}")))?;
             let desc = format!(
                 "analytic hemisphere, radius {} m, density {rho} kg/m^3, g = {g} m/s^2",
                 hemi.radius
             );
-            (Source::Model(Arc::new(m)), desc)
+            (HydroSource::Model(Arc::new(m)), desc)
         };
-        provenance.insert(name.clone(), Value::from(desc.clone()));
+        provenance.insert(name.clone(), desc.clone());
         sources.insert(name.clone(), (src, desc));
     }
 
@@ -582,8 +502,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             continue;
         }
         let k = match src {
-            Source::Model(m) => builder.source(m.clone()),
-            Source::Data(d) => builder.data_source(d.select_dofs(|dof| used.contains(&dof))),
+            HydroSource::Model(m) => builder.source(m.clone()),
+            HydroSource::Data(d) => builder.data_source(d.select_dofs(|dof| used.contains(&dof))),
         };
         source_index.insert(name.clone(), k);
     }
@@ -612,6 +532,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                         ("duration", av.duration.is_some()),
                         ("ramp", av.ramp.is_some()),
                         ("radiation", av.radiation.is_some()),
+                        ("memory", av.memory.is_some()),
+                        ("average_from", av.average_from.is_some()),
+                        ("record_every", av.record_every.is_some()),
                         ("csv", av.csv.is_some()),
                     ] {
                         if v {
@@ -621,46 +544,18 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                     (Domain::Frequency, coupling)
                 }
                 "time" => {
-                    let dt = positive("dt", av.dt.unwrap_or(0.1)).map_err(|x| e(x.to_string()))?;
-                    let duration = positive(
-                        "duration",
-                        av.duration.ok_or_else(|| {
-                            e("duration [s] is required for domain = \"time\"".into())
-                        })?,
-                    )
-                    .map_err(|x| e(x.to_string()))?;
-                    let ramp = non_negative("ramp", av.ramp.unwrap_or(0.0))
-                        .map_err(|x| e(x.to_string()))?;
-                    if ramp >= duration {
+                    let duration = av.duration.ok_or_else(|| {
+                        e("duration [s] is required for domain = \"time\"".into())
+                    })?;
+                    let ts = time_settings(av, duration, &resolve).map_err(|x| e(x.to_string()))?;
+                    if ts.dt() > ts.duration() / 10.0 {
                         return Err(e(format!(
-                            "ramp = {ramp} s must be shorter than duration = {duration} s"
+                            "dt = {} s is out of range: at most duration/10 = {} s",
+                            ts.dt(),
+                            ts.duration() / 10.0
                         )));
                     }
-                    if dt > duration / 10.0 {
-                        return Err(e(format!(
-                            "dt = {dt} s is out of range: at most duration/10 = {} s",
-                            duration / 10.0
-                        )));
-                    }
-                    let radiation = match av.radiation.as_deref() {
-                        None | Some("convolution") => Radiation::Convolution,
-                        Some("state-space") => Radiation::StateSpace,
-                        Some(o) => {
-                            return Err(e(format!(
-                                "radiation = '{o}' is not one of convolution, state-space"
-                            )))
-                        }
-                    };
-                    (
-                        Domain::Time(TimeSettings {
-                            dt,
-                            duration,
-                            ramp,
-                            radiation,
-                            csv: av.csv.as_deref().map(resolve),
-                        }),
-                        coupling,
-                    )
+                    (Domain::Time(ts), coupling)
                 }
                 o => return Err(e(format!("domain = '{o}' is not one of frequency, time"))),
             }
@@ -680,7 +575,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
     let mut system = MultiBody::new(assembly);
 
     // PTOs.
-    let mut optimize = Vec::new();
+    let mut ptos = Vec::new();
     let mut pto_names: Vec<String> = Vec::new();
     for p in &raw.pto {
         let pv = p.get_ref();
@@ -692,27 +587,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             return Err(e("a PTO with this name is already defined".into()));
         }
         pto_names.push(pv.name.clone());
+        let (def, damping, stiffness) = pto_def(pv).map_err(|x| e(x.to_string()))?;
         let mode =
             parse_mode(pv.mode.as_deref().unwrap_or("heave")).map_err(|x| e(x.to_string()))?;
-        let damping =
-            non_negative("damping", pv.damping.unwrap_or(0.0)).map_err(|x| e(x.to_string()))?;
-        let stiffness =
-            finite("stiffness", pv.stiffness.unwrap_or(0.0)).map_err(|x| e(x.to_string()))?;
-        let opt = match pv.optimize.as_deref() {
-            None => None,
-            Some("damping") => Some(PtoOptimize::Damping),
-            Some("damping,stiffness") | Some("stiffness,damping") => {
-                Some(PtoOptimize::DampingStiffness)
-            }
-            Some(o) => {
-                return Err(e(format!(
-                    "optimize = '{o}' is not one of \"damping\", \"damping,stiffness\""
-                )))
-            }
-        };
-        if opt.is_none() && pv.damping.is_none() {
-            return Err(e("give damping [N s/m] or optimize = \"damping\"".into()));
-        }
         let lp = match (&pv.between, &pv.body) {
             (Some(b), None) => {
                 if b.len() != 2 {
@@ -729,8 +606,18 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 .map_err(|x| e(x.to_string()))?,
             _ => return Err(e("give either between = [\"A\", \"B\"] (relative motion) or body = \"A\" (to the ground)".into())),
         };
+        if matches!(def.kind, PtoKind::Hydraulic(_))
+            && lp.direction.iter().filter(|&&x| x != 0.0).count() != 1
+        {
+            return Err(e("kind = \"hydraulic\" acts between one body and the ground (body = \"A\") in this version; a relative hydraulic PTO is not supported yet".into()));
+        }
+        if matches!(def.kind, PtoKind::Coulomb { .. })
+            && lp.direction.iter().filter(|&&x| x != 0.0).count() != 1
+        {
+            return Err(e("kind = \"coulomb\"/\"latching\" acts between one body and the ground (body = \"A\") in this version; a relative Coulomb PTO is not supported yet".into()));
+        }
         system.ptos.push(lp);
-        optimize.push(opt);
+        ptos.push((def, cx.line(p)));
     }
     for m in &raw.mooring {
         let mv = m.get_ref();
@@ -754,17 +641,289 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
     let Some(w) = &raw.waves else {
         return Err(cx.file_err("no [waves] table"));
     };
-    let wv = w.get_ref();
-    let e = |m: String| cx.err(w, format!("[waves]: {m}"));
-    let heading_deg = finite("heading", wv.heading.unwrap_or(0.0)).map_err(|x| e(x.to_string()))?;
-    system.heading = heading_deg.to_radians();
-    let need = |name: &str, v: Option<f64>| -> Result<f64> {
-        match v {
-            Some(x) => positive(name, x).map_err(|x| e(x.to_string())),
-            None => Err(e(format!("{name} is required for kind = \"{}\"", wv.kind))),
+    let sea = sea_state(w.get_ref(), &resolve).map_err(|m| cx.err(w, format!("[waves]: {m}")))?;
+    system.heading = sea.heading();
+
+    let case = Case {
+        path: Some(path.to_path_buf()),
+        title: raw.title,
+        system,
+        ptos: ptos.iter().map(|(d, _)| d.clone()).collect(),
+        extra_mass: None,
+        sea,
+        domain,
+        coupling,
+        sources: provenance,
+    };
+    case.check().map_err(|err| {
+        // Point at the PTO or the waves the message is about.
+        let msg = err.to_string();
+        let line = case
+            .system
+            .ptos
+            .iter()
+            .zip(&ptos)
+            .find(|(lp, _)| {
+                msg.contains(&format!("PTO '{}'", lp.name))
+                    || msg.contains(&format!("PTOs '{}'", lp.name))
+            })
+            .map(|(_, (_, l))| *l)
+            .or_else(|| raw.waves.as_ref().map(|w| cx.line(w)));
+        match line {
+            Some(l) => cx.err_line(l, msg),
+            None => cx.file_err(msg),
+        }
+    })?;
+    Ok(case)
+}
+
+/// The `[analysis]` time settings.
+fn time_settings(
+    av: &AnalysisToml,
+    duration: f64,
+    resolve: &dyn Fn(&str) -> PathBuf,
+) -> Result<TimeSettings> {
+    let mut ts = TimeSettings::new(av.dt.unwrap_or(0.1), duration)?
+        .with_ramp(av.ramp.unwrap_or(0.0))?
+        .with_radiation(match av.radiation.as_deref() {
+            None | Some("convolution") => Radiation::Convolution,
+            Some("state-space") => Radiation::StateSpace,
+            Some(o) => {
+                return Err(CaseError::Invalid(format!(
+                    "radiation = '{o}' is not one of convolution, state-space"
+                )))
+            }
+        });
+    if let Some(m) = av.memory {
+        ts = ts.with_memory_window(m).map_err(|_| {
+            CaseError::Range(wec_waves::RangeError::new(
+                "memory",
+                m,
+                "a finite number > 0 [s]",
+            ))
+        })?;
+    }
+    if let Some(t) = av.average_from {
+        ts = ts.with_average_from(t)?;
+    }
+    if let Some(k) = av.record_every {
+        ts = ts.with_record_every(k)?;
+    }
+    if let Some(c) = &av.csv {
+        ts = ts.with_csv(resolve(c));
+    }
+    Ok(ts)
+}
+
+/// The PTO's kind, coefficient choice and linear coefficients (C, K) from its table.
+fn pto_def(pv: &PtoToml) -> Result<(PtoDef, f64, f64)> {
+    let kind = pv.kind.as_deref().unwrap_or("linear");
+    let only = |allowed: &[&str]| -> Result<()> {
+        let given = [
+            ("force", pv.force.is_some()),
+            ("latching_r", pv.latching_r.is_some()),
+            ("ram_area", pv.ram_area.is_some()),
+            ("gas_mass_hp", pv.gas_mass_hp.is_some()),
+            ("gas_mass_lp", pv.gas_mass_lp.is_some()),
+            ("gas_volume", pv.gas_volume.is_some()),
+            ("control_g", pv.control_g.is_some()),
+            ("control_g_range", pv.control_g_range.is_some()),
+            ("gas_temperature", pv.gas_temperature.is_some()),
+            ("max_pressure", pv.max_pressure.is_some()),
+            ("machine", pv.machine.is_some()),
+            ("pelton_kt", pv.pelton_kt.is_some()),
+            ("motor_displacement", pv.motor_displacement.is_some()),
+            ("motor_speed", pv.motor_speed.is_some()),
+            ("loss_k", pv.loss_k.is_some()),
+            ("fluid_inertia", pv.fluid_inertia.is_some()),
+        ];
+        for (k, g) in given {
+            if g && !allowed.contains(&k) {
+                return Err(CaseError::Invalid(format!(
+                    "{k} does not apply to kind = \"{kind}\""
+                )));
+            }
+        }
+        Ok(())
+    };
+    let damping = non_negative("damping", pv.damping.unwrap_or(0.0))?;
+    let stiffness = finite("stiffness", pv.stiffness.unwrap_or(0.0))?;
+    let linear_optimize = || -> Result<Option<PtoOptimize>> {
+        match pv.optimize.as_deref() {
+            None => Ok(None),
+            Some("damping") => Ok(Some(PtoOptimize::Damping)),
+            Some("damping,stiffness") | Some("stiffness,damping") => {
+                Ok(Some(PtoOptimize::DampingStiffness))
+            }
+            Some(o) => Err(CaseError::Invalid(format!(
+                "optimize = '{o}' is not one of \"damping\", \"damping,stiffness\""
+            ))),
         }
     };
-    let waves = match wv.kind.as_str() {
+    Ok(match kind {
+        "linear" => {
+            only(&[])?;
+            let optimize = linear_optimize()?;
+            if optimize.is_none() && pv.damping.is_none() {
+                return Err(CaseError::Invalid(
+                    "give damping [N s/m] or optimize = \"damping\"".into(),
+                ));
+            }
+            (
+                PtoDef {
+                    kind: PtoKind::Linear,
+                    optimize,
+                },
+                damping,
+                stiffness,
+            )
+        }
+        "coulomb" | "latching" => {
+            only(&["force", "latching_r"])?;
+            if pv.optimize.is_some() {
+                return Err(CaseError::Invalid(format!(
+                    "optimize does not apply to kind = \"{kind}\""
+                )));
+            }
+            let Some(force) = pv.force else {
+                return Err(CaseError::Invalid(format!(
+                    "force [N] (the Coulomb force level) is required for kind = \"{kind}\""
+                )));
+            };
+            let r = match (kind, pv.latching_r) {
+                ("latching", None) => {
+                    return Err(CaseError::Invalid(
+                        "latching_r (release factor R > 1) is required for kind = \"latching\""
+                            .into(),
+                    ))
+                }
+                (_, r) => r.unwrap_or(1.0),
+            };
+            let k = PtoKind::coulomb(force, r).map_err(|x| {
+                CaseError::Invalid(x.to_string().replace("latching-r", "latching_r"))
+            })?;
+            (
+                PtoDef {
+                    kind: k,
+                    optimize: None,
+                },
+                damping,
+                stiffness,
+            )
+        }
+        "hydraulic" => {
+            if pv.damping.is_some() || pv.stiffness.is_some() {
+                return Err(CaseError::Invalid(
+                    "damping/stiffness do not apply to kind = \"hydraulic\" (its force is Sc (p1 − p2))".into(),
+                ));
+            }
+            let need = |k: &str, v: Option<f64>| -> Result<f64> {
+                v.ok_or_else(|| {
+                    CaseError::Invalid(format!("{k} is required for kind = \"hydraulic\""))
+                })
+            };
+            let optimize_g = match (pv.optimize.as_deref(), pv.control_g_range) {
+                (None, None) => false,
+                (Some("control_g"), _) => true,
+                (None, Some(_)) => {
+                    return Err(CaseError::Invalid(
+                        "control_g_range needs optimize = \"control_g\"".into(),
+                    ))
+                }
+                (Some(o), _) => {
+                    return Err(CaseError::Invalid(format!(
+                        "optimize = '{o}' is not allowed for kind = \"hydraulic\": expected \"control_g\""
+                    )))
+                }
+            };
+            let machine = match pv.machine.as_deref() {
+                None | Some("controlled") => {
+                    if pv.pelton_kt.is_some()
+                        || pv.motor_displacement.is_some()
+                        || pv.motor_speed.is_some()
+                    {
+                        return Err(CaseError::Invalid(
+                            "pelton_kt/motor_* need machine = \"pelton\"/\"motor\"".into(),
+                        ));
+                    }
+                    Machine::Controlled(match (pv.control_g, optimize_g) {
+                        (Some(g), _) => g,
+                        (None, true) => 1e-6,
+                        (None, false) => {
+                            return Err(CaseError::Invalid(
+                                "control_g [s/kg] is required for kind = \"hydraulic\" (or optimize = \"control_g\")".into(),
+                            ))
+                        }
+                    })
+                }
+                Some("pelton") => Machine::Pelton(need("pelton_kt", pv.pelton_kt)?),
+                Some("motor") => Machine::Motor(
+                    need("motor_displacement", pv.motor_displacement)?,
+                    need("motor_speed", pv.motor_speed)?,
+                ),
+                Some(o) => {
+                    return Err(CaseError::Invalid(format!(
+                        "machine = '{o}' is not one of controlled, pelton, motor"
+                    )))
+                }
+            };
+            if optimize_g && !matches!(machine, Machine::Controlled(_)) {
+                return Err(CaseError::Invalid(
+                    "optimize = \"control_g\" needs machine = \"controlled\"".into(),
+                ));
+            }
+            let params = HydraulicParams {
+                ram_area: need("ram_area", pv.ram_area)?,
+                gas_mass_hp: need("gas_mass_hp", pv.gas_mass_hp)?,
+                gas_mass_lp: need("gas_mass_lp", pv.gas_mass_lp)?,
+                gas_volume: need("gas_volume", pv.gas_volume)?,
+                machine,
+                latching_r: pv.latching_r.unwrap_or(1.0),
+                gas_temperature: pv
+                    .gas_temperature
+                    .unwrap_or(wec_time::hydraulic::DEFAULT_GAS_TEMPERATURE),
+                max_pressure_bar: pv
+                    .max_pressure
+                    .unwrap_or(wec_time::hydraulic::DEFAULT_MAX_PRESSURE / 1e5),
+                loss_k: pv.loss_k.unwrap_or(0.0),
+                fluid_inertia: pv.fluid_inertia.unwrap_or(0.0),
+                optimize_g: optimize_g
+                    .then(|| pv.control_g_range.map(|r| (r[0], r[1])))
+                    .map(|r| r.unwrap_or_else(default_g_range)),
+            };
+            let spec = params.build().map_err(|x| {
+                CaseError::Invalid(rename_fields(&x.to_string(), |f| f.replace('-', "_")))
+            })?;
+            (
+                PtoDef {
+                    kind: PtoKind::Hydraulic(Box::new(spec)),
+                    optimize: None,
+                },
+                0.0,
+                0.0,
+            )
+        }
+        o => {
+            return Err(CaseError::Invalid(format!(
+                "kind = '{o}' is not one of linear, coulomb, latching, hydraulic"
+            )))
+        }
+    })
+}
+
+/// The `[waves]` table as a sea state.
+fn sea_state(wv: &WavesToml, resolve: &dyn Fn(&str) -> PathBuf) -> Result<SeaState> {
+    let heading = finite("heading", wv.heading.unwrap_or(0.0))?.to_radians();
+    let need = |name: &str, v: Option<f64>| -> Result<f64> {
+        match v {
+            Some(x) => Ok(positive(name, x)?),
+            None => Err(CaseError::Invalid(format!(
+                "{name} is required for kind = \"{}\"",
+                wv.kind
+            ))),
+        }
+    };
+    match wv.kind.as_str() {
         "regular" => {
             for (k, v) in [
                 ("spectrum", wv.spectrum.is_some()),
@@ -779,7 +938,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 ("seed", wv.seed.is_some()),
             ] {
                 if v {
-                    return Err(e(format!("{k} applies to kind = \"irregular\" only")));
+                    return Err(CaseError::Invalid(format!(
+                        "{k} applies to kind = \"irregular\" only"
+                    )));
                 }
             }
             let t = need("period", wv.period)?;
@@ -787,15 +948,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 (Some(a), None) => need("amplitude", Some(a))?,
                 (None, Some(h)) => need("height", Some(h))? / 2.0,
                 _ => {
-                    return Err(e(
+                    return Err(CaseError::Invalid(
                         "give exactly one of amplitude [m] or height [m] (H = 2 A)".into(),
                     ))
                 }
             };
-            Waves::Regular {
-                omega: std::f64::consts::TAU / t,
-                amplitude,
-            }
+            Ok(SeaState::regular(t, amplitude, heading)?)
         }
         "irregular" => {
             for (k, v) in [
@@ -804,97 +962,56 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 ("height", wv.height.is_some()),
             ] {
                 if v {
-                    return Err(e(format!("{k} applies to kind = \"regular\" only")));
+                    return Err(CaseError::Invalid(format!(
+                        "{k} applies to kind = \"regular\" only"
+                    )));
                 }
             }
             let kind = wv.spectrum.as_deref().unwrap_or("pm");
-            let spectrum: Box<dyn Spectrum> = match kind {
+            let spec = match kind {
                 "pm" => {
                     let hs = need("hs", wv.hs)?;
                     match (wv.te, wv.tp) {
-                        (Some(te), None) => Box::new(
-                            PiersonMoskowitz::new(hs, need("te", Some(te))?).map_err(|x| e(x.to_string()))?,
-                        ),
-                        (None, Some(tp)) => Box::new(
-                            Bretschneider::new(hs, need("tp", Some(tp))?).map_err(|x| e(x.to_string()))?,
-                        ),
-                        _ => return Err(e("spectrum = \"pm\" needs exactly one of te (energy period, the chapter's form) or tp (peak period) [s]".into())),
+                        (Some(te), None) => SpectrumSpec::PiersonMoskowitz { hs, te: need("te", Some(te))? },
+                        (None, Some(tp)) => SpectrumSpec::Bretschneider { hs, tp: need("tp", Some(tp))? },
+                        _ => return Err(CaseError::Invalid("spectrum = \"pm\" needs exactly one of te (energy period, the chapter's form) or tp (peak period) [s]".into())),
                     }
                 }
-                "jonswap" => {
-                    let hs = need("hs", wv.hs)?;
-                    let tp = need("tp", wv.tp)?;
-                    let gamma =
-                        finite("gamma", wv.gamma.unwrap_or(3.3)).map_err(|x| e(x.to_string()))?;
-                    Box::new(Jonswap::new(hs, tp, gamma, 0.07, 0.09).map_err(|x| e(x.to_string()))?)
-                }
+                "jonswap" => SpectrumSpec::Jonswap {
+                    hs: need("hs", wv.hs)?,
+                    tp: need("tp", wv.tp)?,
+                    gamma: finite("gamma", wv.gamma.unwrap_or(3.3))?,
+                },
                 "table" => {
                     let Some(f) = &wv.file else {
-                        return Err(e("spectrum = \"table\" needs file = \"S.csv\" (omega [rad/s], S [m^2 s/rad])".into()));
+                        return Err(CaseError::Invalid("spectrum = \"table\" needs file = \"S.csv\" (omega [rad/s], S [m^2 s/rad])".into()));
                     };
                     let p = resolve(f);
-                    Box::new(
+                    SpectrumSpec::Table(
                         Tabulated::from_csv_path(&p)
-                            .map_err(|x| e(format!("{}: {x}", p.display())))?,
+                            .map_err(|x| CaseError::Invalid(format!("{}: {x}", p.display())))?,
                     )
                 }
                 o => {
-                    return Err(e(format!(
+                    return Err(CaseError::Invalid(format!(
                         "spectrum = '{o}' is not one of pm, jonswap, table"
                     )))
                 }
             };
             let disc = match (wv.omega_min, wv.omega_max, wv.components) {
                 (None, None, None) => Discretisation::chapter(),
-                (Some(lo), Some(hi), Some(n)) => {
-                    Discretisation::band(lo, hi, n).map_err(|x| e(x.to_string()))?
-                }
-                _ => return Err(e("give all of omega_min, omega_max and components, or none (the chapter's 225 components from 0.1 sqrt(6) rad/s, step 0.01)".into())),
+                (Some(lo), Some(hi), Some(n)) => Discretisation::band(lo, hi, n)?,
+                _ => return Err(CaseError::Invalid("give all of omega_min, omega_max and components, or none (the chapter's 225 components from 0.1 sqrt(6) rad/s, step 0.01)".into())),
             };
-            let components = discretise(spectrum.as_ref(), &disc, wv.seed.unwrap_or(1))
-                .with_heading(system.heading);
-            Waves::Irregular {
-                spectrum,
-                components,
-            }
+            Ok(SeaState::irregular(
+                &spec,
+                disc,
+                wv.seed.unwrap_or(1),
+                heading,
+            )?)
         }
-        o => return Err(e(format!("kind = '{o}' is not one of regular, irregular"))),
-    };
-
-    // Frequencies inside the data.
-    let (lo, hi) = system.assembly.omega_range();
-    let check = |w: f64| -> Result<()> {
-        if w < lo * (1.0 - 1e-9) || w > hi * (1.0 + 1e-9) {
-            Err(e(format!(
-                "wave frequency {w:.6} rad/s lies outside the hydrodynamic data ({lo} to {hi} rad/s)"
-            )))
-        } else {
-            Ok(())
-        }
-    };
-    match &waves {
-        Waves::Regular { omega, .. } => check(*omega)?,
-        Waves::Irregular { components, .. } => {
-            for &w in &components.omega {
-                check(w)?;
-            }
-        }
+        o => Err(CaseError::Invalid(format!(
+            "kind = '{o}' is not one of regular, irregular"
+        ))),
     }
-    if matches!(waves, Waves::Irregular { .. })
-        && optimize.contains(&Some(PtoOptimize::DampingStiffness))
-    {
-        return Err(cx.file_err(
-            "optimize = \"damping,stiffness\" needs a regular wave (use optimize = \"damping\" in an irregular sea)",
-        ));
-    }
-    Ok(Case {
-        path: path.to_path_buf(),
-        title: raw.title,
-        system,
-        optimize,
-        waves,
-        domain,
-        coupling,
-        sources: Value::Object(provenance),
-    })
 }

@@ -1,0 +1,30 @@
+//! The case library: the one model of a `wec` run.
+//!
+//! A [`Case`] is a validated description of a device in waves — hydrodynamic sources, bodies
+//! and their active DOFs, PTOs (linear, Coulomb/latching, hydraulic) on any DOF or between two
+//! bodies, moorings, the sea state ([`wec_waves::SeaState`]) and the analysis (frequency or
+//! time domain). It comes from a case file ([`file::load`], strict TOML with file:line errors)
+//! or is built in code ([`single`] for the one-body commands `wec freq` and `wec time`).
+//! [`run::run`] runs it into plain results that the front doors only format, so that the same
+//! input gives the same numbers whichever door it came through.
+//!
+//! ```text
+//! file::load(path) | single::OneBody::case(..)   → Case (validated)
+//!   → run::run(&mut case, progress)              → Results { stats, time: Option<TimeRun> }
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod file;
+pub mod hydraulic;
+pub mod model;
+pub mod run;
+pub mod single;
+pub mod stats;
+
+pub use error::CaseError;
+pub use model::{
+    Case, Domain, HydraulicSpec, HydroSource, PtoDef, PtoKind, PtoOptimize, Radiation, TimeSettings,
+};
+pub use run::{run, Results, Stats, TimeRun};

@@ -1,0 +1,290 @@
+//! The resolved, validated model of a run: hydrodynamic sources, the linear multi-body
+//! system (bodies, DOFs, linear parts of the PTOs, moorings), the nonlinear PTO elements, the
+//! sea state and the analysis. A [`Case`] comes from a case file ([`crate::file`]) or is
+//! built in code ([`crate::single`] for the one-body commands); both are run by
+//! [`crate::run`].
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use nalgebra::DMatrix;
+use wec_freq::multibody::MultiBody;
+use wec_hydro::{HydroData, Hydrodynamics};
+use wec_time::hydraulic::HydraulicConfig;
+use wec_waves::range::{count_at_least, non_negative, positive};
+use wec_waves::SeaState;
+
+use crate::error::CaseError;
+
+/// A loaded hydrodynamic source.
+#[derive(Clone)]
+pub enum HydroSource {
+    /// An analytic model (the heaving hemisphere, …).
+    Model(Arc<dyn Hydrodynamics>),
+    /// Tabulated data (WAMIT, HydroData JSON, BEM).
+    Data(Box<HydroData>),
+}
+
+impl HydroSource {
+    /// The model behind the trait.
+    pub fn hydro(&self) -> &dyn Hydrodynamics {
+        match self {
+            HydroSource::Model(m) => m.as_ref(),
+            HydroSource::Data(d) => d.as_ref(),
+        }
+    }
+}
+
+/// How a PTO's linear coefficients are chosen before the run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PtoOptimize {
+    /// The damping that maximises its power with its stiffness fixed (MODEL.md §2 `C_opt`; an
+    /// irregular sea: the best constant C for the sea state, (3.63)).
+    Damping,
+    /// The reactive optimum (C, K) (3.34–3.35), regular waves only.
+    DampingStiffness,
+}
+
+/// The hydraulic PTO of §3.7 (MODEL.md §7) in a case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HydraulicSpec {
+    /// The circuit: ram area, accumulators (gas masses, volume), machine law, losses, gas
+    /// temperature target, pressure limit, latching factor R.
+    pub config: HydraulicConfig,
+    /// `Some((lo, hi))`: choose the control parameter G [s/kg] in `[lo, hi]` that maximises
+    /// the mean absorbed power (Brent's method in ln G, relative tolerance 2·10⁻³).
+    pub optimize_g: Option<(f64, f64)>,
+}
+
+/// The nonlinear element of a PTO (its linear part, C and K, is in [`Case::system`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum PtoKind {
+    /// Linear damper and spring only: `f = −C ẏ − K y` (3.12, 3.70).
+    Linear,
+    /// Coulomb damping `−Φ sign(ẏ)` with latching release factor R ≥ 1 (3.92).
+    Coulomb {
+        /// Force level Φ [N or N·m] (≥ 0).
+        force: f64,
+        /// Release factor R (≥ 1; 1 = plain Coulomb damping).
+        latching_r: f64,
+    },
+    /// The hydraulic PTO of §3.7.
+    Hydraulic(Box<HydraulicSpec>),
+}
+
+impl PtoKind {
+    /// The name used in outputs: `linear`, `coulomb`, `latching` (R > 1) or `hydraulic`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PtoKind::Linear => "linear",
+            PtoKind::Coulomb { latching_r, .. } if *latching_r > 1.0 => "latching",
+            PtoKind::Coulomb { .. } => "coulomb",
+            PtoKind::Hydraulic(_) => "hydraulic",
+        }
+    }
+
+    /// A Coulomb element, validated: `force ≥ 0`, `latching_r ≥ 1` (fields `force`,
+    /// `latching-r`).
+    pub fn coulomb(force: f64, latching_r: f64) -> Result<Self, CaseError> {
+        let force = non_negative("force", force)?;
+        wec_time::CoulombElement::on_dof(1, 0, latching_r)?;
+        Ok(PtoKind::Coulomb { force, latching_r })
+    }
+}
+
+/// One PTO of a case: its name, nonlinear element and coefficient choice, parallel to
+/// [`MultiBody::ptos`] (which holds its direction and linear C, K).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PtoDef {
+    /// The nonlinear element.
+    pub kind: PtoKind,
+    /// How C (and K) are chosen before the run, if not given.
+    pub optimize: Option<PtoOptimize>,
+}
+
+/// The radiation force model of a time-domain run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Radiation {
+    /// Direct convolution with the memory functions (3.43), (3.82).
+    Convolution,
+    /// A state-space fit of the memory functions.
+    StateSpace,
+}
+
+/// Validated time-domain settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeSettings {
+    dt: f64,
+    duration: f64,
+    ramp: f64,
+    radiation: Radiation,
+    memory_window: Option<f64>,
+    average_from: Option<f64>,
+    record_every: usize,
+    csv: Option<PathBuf>,
+}
+
+impl TimeSettings {
+    /// Step `dt` [s] (> 0) and `duration` [s] (> 0); no ramp, convolution, the default
+    /// averaging window, every step recorded.
+    pub fn new(dt: f64, duration: f64) -> Result<Self, CaseError> {
+        Ok(TimeSettings {
+            dt: positive("dt", dt)?,
+            duration: positive("duration", duration)?,
+            ramp: 0.0,
+            radiation: Radiation::Convolution,
+            memory_window: None,
+            average_from: None,
+            record_every: 1,
+            csv: None,
+        })
+    }
+    /// Ramp of the excitation [s] (≥ 0, shorter than the duration).
+    pub fn with_ramp(mut self, ramp: f64) -> Result<Self, CaseError> {
+        let ramp = non_negative("ramp", ramp)?;
+        if ramp >= self.duration {
+            return Err(CaseError::Invalid(format!(
+                "ramp = {ramp} s must be shorter than duration = {} s",
+                self.duration
+            )));
+        }
+        self.ramp = ramp;
+        Ok(self)
+    }
+    /// The radiation model.
+    pub fn with_radiation(mut self, r: Radiation) -> Self {
+        self.radiation = r;
+        self
+    }
+    /// Convolution window [s] (> 0); default: the memory function's suggested window.
+    pub fn with_memory_window(mut self, w: f64) -> Result<Self, CaseError> {
+        self.memory_window = Some(positive("memory window", w)?);
+        Ok(self)
+    }
+    /// Earliest start of the averaging window [s] (≥ 0).
+    pub fn with_average_from(mut self, t: f64) -> Result<Self, CaseError> {
+        self.average_from = Some(non_negative("averaging start", t)?);
+        Ok(self)
+    }
+    /// Record every k-th step (≥ 1).
+    pub fn with_record_every(mut self, k: usize) -> Result<Self, CaseError> {
+        self.record_every = count_at_least("record_every", k, 1)?;
+        Ok(self)
+    }
+    /// Write the time series to this CSV file.
+    pub fn with_csv(mut self, p: PathBuf) -> Self {
+        self.csv = Some(p);
+        self
+    }
+    /// Time step [s].
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// Duration [s].
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+    /// Ramp [s] (0: none).
+    pub fn ramp(&self) -> f64 {
+        self.ramp
+    }
+    /// Radiation model.
+    pub fn radiation(&self) -> Radiation {
+        self.radiation
+    }
+    /// Convolution window [s], if given.
+    pub fn memory_window(&self) -> Option<f64> {
+        self.memory_window
+    }
+    /// Earliest averaging start [s], if given.
+    pub fn average_from(&self) -> Option<f64> {
+        self.average_from
+    }
+    /// Record every k-th step.
+    pub fn record_every(&self) -> usize {
+        self.record_every
+    }
+    /// The CSV output, if any.
+    pub fn csv(&self) -> Option<&PathBuf> {
+        self.csv.as_ref()
+    }
+}
+
+/// Frequency or time domain.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Domain {
+    /// Frequency domain (3.74–3.77, (3.63)).
+    Frequency,
+    /// Time domain (3.84–3.85).
+    Time(TimeSettings),
+}
+
+/// A fully resolved, validated case.
+#[derive(Clone)]
+pub struct Case {
+    /// The case file, if the case came from one.
+    pub path: Option<PathBuf>,
+    /// Title, if given.
+    pub title: Option<String>,
+    /// The linear system (assembly, linear parts of the PTOs, moorings, heading).
+    pub system: MultiBody,
+    /// Per PTO (in the order of `system.ptos`): its nonlinear element and coefficient choice.
+    pub ptos: Vec<PtoDef>,
+    /// Extra rigid mass matrix added to the bodies (n × n) [kg, …], e.g. the submerged mass
+    /// of Exercise 3.2 (frequency domain).
+    pub extra_mass: Option<DMatrix<f64>>,
+    /// The waves.
+    pub sea: SeaState,
+    /// The analysis.
+    pub domain: Domain,
+    /// Body-to-body hydrodynamic coupling.
+    pub coupling: bool,
+    /// Provenance of the hydrodynamic sources (name → description).
+    pub sources: BTreeMap<String, String>,
+}
+
+impl Case {
+    /// Checks that involve several parts: the wave frequencies inside the hydrodynamic data,
+    /// reactive optimisation only in a regular wave, nonlinear PTOs only in the time domain
+    /// and at most one of them.
+    pub fn check(&self) -> Result<(), CaseError> {
+        let (lo, hi) = self.system.assembly.omega_range();
+        for w in self.sea.frequencies() {
+            if w < lo * (1.0 - 1e-9) || w > hi * (1.0 + 1e-9) {
+                return Err(CaseError::Invalid(format!(
+                    "wave frequency {w:.6} rad/s lies outside the hydrodynamic data ({lo} to {hi} rad/s)"
+                )));
+            }
+        }
+        if !self.sea.is_regular()
+            && self
+                .ptos
+                .iter()
+                .any(|p| p.optimize == Some(PtoOptimize::DampingStiffness))
+        {
+            return Err(CaseError::Invalid(
+                "optimize = \"damping,stiffness\" needs a regular wave (use optimize = \"damping\" in an irregular sea)".into(),
+            ));
+        }
+        let nonlinear: Vec<usize> = (0..self.ptos.len())
+            .filter(|&p| self.ptos[p].kind != PtoKind::Linear)
+            .collect();
+        if let Some(&p) = nonlinear.first() {
+            let name = &self.system.ptos[p].name;
+            if self.domain == Domain::Frequency {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': kind = \"{}\" needs [analysis] domain = \"time\" (the frequency domain models linear PTOs)",
+                    self.ptos[p].kind.name()
+                )));
+            }
+            if nonlinear.len() > 1 {
+                return Err(CaseError::Invalid(format!(
+                    "PTOs '{}' and '{}': a case may have one nonlinear (coulomb, latching or hydraulic) PTO; the others must be linear",
+                    name, self.system.ptos[nonlinear[1]].name
+                )));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,587 @@
+//! Running a [`Case`]: the choice of the PTO coefficients, the frequency-domain response
+//! (3.74)–(3.77), (3.63) and the time-domain run (3.84)–(3.85) with every PTO kind, into
+//! plain results ([`Stats`], [`TimeRun`]) that the front doors only format.
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+use wec_freq::Device;
+use wec_hydro::Hydrodynamics;
+use wec_time::hydraulic::{
+    optimize_control_g, run_hydraulic, HydraulicRun, RunSummary, ThermalOptions, ThermalSolution,
+};
+use wec_time::memory::MemoryDiagnostics;
+use wec_time::{
+    Averaging, CoulombPto, LinearPto, MemoryFunctions, Pto, RadiationMethod, Simulation,
+    SimulationConfig, SimulationResult, WaveInput,
+};
+use wec_waves::SeaState;
+
+use crate::error::{CaseError, Context};
+use crate::model::{Case, Domain, PtoKind, PtoOptimize, Radiation, TimeSettings};
+use crate::stats::{first_harmonic, std_dev, window_mean};
+
+type Result<T> = std::result::Result<T, CaseError>;
+
+/// Per-PTO results beyond the linear ones (time domain), by kind.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct PtoExtra {
+    /// `linear`, `coulomb`, `latching` or `hydraulic`.
+    pub kind: String,
+    /// Hydraulic: mean machine power P_m [W].
+    pub mean_machine_power: Option<f64>,
+    /// Hydraulic: mean HP pressure [bar].
+    pub p1_mean_bar: Option<f64>,
+    /// Hydraulic: mean LP pressure [bar].
+    pub p2_mean_bar: Option<f64>,
+    /// Coulomb/latching/hydraulic: fraction of the run the stroke is held.
+    pub held_fraction: Option<f64>,
+    /// Coulomb/latching/hydraulic: stick–slip events.
+    pub events: Option<usize>,
+}
+
+/// Per-DOF and per-PTO statistics of a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Stats {
+    /// Per assembly DOF: amplitude (regular: first harmonic; irregular: 2σ) [m, rad].
+    pub amplitude: Vec<f64>,
+    /// Per DOF: standard deviation [m, rad].
+    pub std: Vec<f64>,
+    /// Per DOF: phase of the first harmonic relative to the wave elevation at the origin
+    /// [deg] (regular waves only).
+    pub phase_deg: Vec<Option<f64>>,
+    /// Per PTO: mean power [W].
+    pub power: Vec<f64>,
+    /// Per PTO: stroke amplitude (regular: first harmonic; irregular: 2σ) [m, rad].
+    pub stroke_amplitude: Vec<f64>,
+    /// Per PTO: stroke standard deviation [m, rad].
+    pub stroke_std: Vec<f64>,
+    /// Per PTO: kind and nonlinear results.
+    pub extra: Vec<PtoExtra>,
+}
+
+/// Apply the `optimize` settings of the PTOs, in order (each given the ones before it).
+pub fn choose_pto_coefficients(case: &mut Case) -> Result<()> {
+    for p in 0..case.system.ptos.len() {
+        let Some(opt) = case.ptos[p].optimize else {
+            continue;
+        };
+        let name = case.system.ptos[p].name.clone();
+        let ctx = || format!("optimising PTO '{name}'");
+        let dev = device(case);
+        let (c, k) = match (&case.sea, opt) {
+            (SeaState::Regular { omega, .. }, PtoOptimize::Damping) => (
+                dev.optimal_damping(*omega, p).ctx(ctx)?,
+                dev.ptos[p].stiffness,
+            ),
+            (SeaState::Regular { omega, .. }, PtoOptimize::DampingStiffness) => {
+                dev.optimal_reactive(*omega, p).ctx(ctx)?
+            }
+            (SeaState::Irregular { components, .. }, PtoOptimize::Damping) => (
+                dev.optimal_damping_irregular(components, p).ctx(ctx)?.0,
+                dev.ptos[p].stiffness,
+            ),
+            (SeaState::Irregular { .. }, PtoOptimize::DampingStiffness) => {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': optimize = \"damping,stiffness\" needs a regular wave"
+                )))
+            }
+        };
+        case.system.ptos[p].damping = c;
+        case.system.ptos[p].stiffness = k;
+    }
+    Ok(())
+}
+
+/// The frequency-domain [`Device`] of a case (its system plus the extra mass).
+pub fn device(case: &Case) -> Device<'_> {
+    let mut d = case.system.device();
+    if let Some(m) = &case.extra_mass {
+        d.extra_mass = m.clone();
+    }
+    d
+}
+
+/// The frequency-domain statistics (3.74)–(3.77) for a regular wave, (3.63) for a sea.
+pub fn frequency(case: &Case) -> Result<Stats> {
+    let dev = device(case);
+    dev.validate()?;
+    let n = dev.n();
+    let np = dev.ptos.len();
+    let extra = vec![
+        PtoExtra {
+            kind: "linear".into(),
+            ..Default::default()
+        };
+        np
+    ];
+    match &case.sea {
+        SeaState::Regular {
+            omega, amplitude, ..
+        } => {
+            let r = dev.respond(*omega, *amplitude)?;
+            let amp: Vec<f64> = r.displacement.iter().map(|x| x.norm()).collect();
+            Ok(Stats {
+                std: amp.iter().map(|x| x / 2f64.sqrt()).collect(),
+                phase_deg: r
+                    .displacement
+                    .iter()
+                    .map(|x| Some(x.arg().to_degrees()))
+                    .collect(),
+                amplitude: amp,
+                power: r.ptos.iter().map(|p| p.power).collect(),
+                stroke_amplitude: r.ptos.iter().map(|p| p.displacement.norm()).collect(),
+                stroke_std: r
+                    .ptos
+                    .iter()
+                    .map(|p| p.displacement.norm() / 2f64.sqrt())
+                    .collect(),
+                extra,
+            })
+        }
+        SeaState::Irregular { components, .. } => {
+            // Power and DOF spread as (3.63–3.64).
+            let ip = dev.irregular_power(components)?;
+            let mut stroke_var = vec![0.0; np];
+            for (&w, &amp) in components.omega.iter().zip(&components.amplitude) {
+                let r = dev.respond(w, amp)?;
+                for (v, p) in stroke_var.iter_mut().zip(&r.ptos) {
+                    *v += 0.5 * p.displacement.norm_sqr();
+                }
+            }
+            let std: Vec<f64> = (0..n).map(|i| ip.displacement_std[i]).collect();
+            let sstd: Vec<f64> = stroke_var.iter().map(|v| v.sqrt()).collect();
+            Ok(Stats {
+                amplitude: std.iter().map(|s| 2.0 * s).collect(),
+                phase_deg: vec![None; n],
+                std,
+                power: ip.per_pto.clone(),
+                stroke_amplitude: sstd.iter().map(|s| 2.0 * s).collect(),
+                stroke_std: sstd,
+                extra,
+            })
+        }
+    }
+}
+
+/// The state-space fit of a run, summarised.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StateSpaceSummary {
+    /// Model order.
+    pub order: usize,
+    /// Fit error.
+    pub fit_error: f64,
+    /// Whether every pole is stable.
+    pub stable: bool,
+    /// Largest pole real part.
+    pub max_pole: f64,
+}
+
+/// The G optimisation of a hydraulic PTO.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GOptimisation {
+    /// The bracket [s/kg].
+    pub range: [f64; 2],
+    /// Runs evaluated.
+    pub evaluations: usize,
+    /// The optimum G [s/kg].
+    pub optimum: f64,
+    /// Relative tolerance in G.
+    pub rel_tol: f64,
+}
+
+/// A hydraulic PTO's run (§3.7): summary, temperature iteration and the accepted control.
+#[derive(Clone, Debug)]
+pub struct HydraulicOutcome {
+    /// Index of the PTO in the case.
+    pub pto: usize,
+    /// Time averages (3.93)–(3.94).
+    pub summary: RunSummary,
+    /// The Θ iteration.
+    pub thermal: ThermalSolution<()>,
+    /// Description of the PTO of the accepted run.
+    pub description: String,
+    /// The control parameter G of the accepted run [s/kg] (NaN for other machine laws).
+    pub control_g: f64,
+    /// Latching release factor R.
+    pub latching_r: f64,
+    /// The G optimisation, if asked for.
+    pub optimisation: Option<GOptimisation>,
+}
+
+/// A finished time-domain run of a case.
+#[derive(Clone, Debug)]
+pub struct TimeRun {
+    /// The solver's result (series, summary, warnings).
+    pub result: SimulationResult,
+    /// The convolution window used [s].
+    pub memory_window: f64,
+    /// Memory-function diagnostics.
+    pub memory_diagnostics: MemoryDiagnostics,
+    /// The state-space fit, if used.
+    pub state_space: Option<StateSpaceSummary>,
+    /// Description of the PTO the solver ran.
+    pub pto_description: String,
+    /// The hydraulic PTO's results, if the case has one.
+    pub hydraulic: Option<HydraulicOutcome>,
+    /// The time settings of the run.
+    pub settings: TimeSettings,
+    /// Whether mooring dampers were part of the solver's linear PTO.
+    pub mooring_damped: bool,
+}
+
+/// Progress of an optimisation: (evaluation, parameter, value).
+pub type Progress<'a> = &'a mut dyn FnMut(usize, f64, f64);
+
+/// Run the time domain (3.84)–(3.85) on the `wec-time` Cummins solver: the assembly's n-DOF
+/// memory-function matrix, all linear PTO parts (relative ones along `e_i − e_j`, (3.70))
+/// and mooring dampers as one damping/stiffness pair, moorings' springs as extra stiffness,
+/// and the case's nonlinear PTO (Coulomb/latching (3.92) or hydraulic §3.7) if any.
+///
+/// Averaging: as [`Averaging::Auto`] (after the ramp and the start-up transient, whole
+/// periods), from `average_from` if given; a hydraulic PTO averages from t = 0 by default
+/// (every run of its Θ iteration starts at its own mean gas state).
+pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> {
+    let Domain::Time(ts) = &case.domain else {
+        return Err(CaseError::Invalid("not a time-domain case".into()));
+    };
+    let sys = &case.system;
+    let asm = &sys.assembly;
+    let n = asm.n_dofs();
+    let nonlinear = (0..case.ptos.len()).find(|&p| case.ptos[p].kind != PtoKind::Linear);
+    let hydraulic = nonlinear.filter(|&p| matches!(case.ptos[p].kind, PtoKind::Hydraulic(_)));
+    let mut c = DMatrix::<f64>::zeros(n, n);
+    let mut k = DMatrix::<f64>::zeros(n, n);
+    for p in &sys.ptos {
+        let eet = &p.direction * p.direction.transpose();
+        c += &eet * p.damping;
+        k += &eet * p.stiffness;
+    }
+    let mooring_damped = sys.mooring_damping.iter().any(|&x| x != 0.0);
+    c += &sys.mooring_damping;
+    let linear_active = c.iter().chain(k.iter()).any(|&x| x != 0.0);
+    if hydraulic.is_some() && linear_active {
+        return Err(CaseError::Invalid(
+            "a hydraulic PTO cannot yet be combined with linear PTOs or mooring dampers in one case (mooring springs are allowed)".into(),
+        ));
+    }
+    let averaging = match (ts.average_from(), hydraulic.is_some()) {
+        (Some(t), _) => Averaging::WholePeriodsAfter(t),
+        (None, true) => Averaging::From(0.0),
+        (None, false) => Averaging::Auto,
+    };
+    let config = SimulationConfig {
+        dt: ts.dt(),
+        duration: ts.duration(),
+        radiation: match ts.radiation() {
+            Radiation::Convolution => RadiationMethod::Convolution,
+            Radiation::StateSpace => RadiationMethod::StateSpace,
+        },
+        memory_window: ts.memory_window(),
+        ramp: (ts.ramp() > 0.0).then_some(ts.ramp()),
+        averaging,
+        // The hydraulic summary needs the state at the start of the averaging window.
+        record_every: if hydraulic.is_some() {
+            1
+        } else {
+            ts.record_every()
+        },
+        additional_mass: case.extra_mass.clone(),
+        additional_stiffness: sys
+            .mooring_stiffness
+            .iter()
+            .any(|&x| x != 0.0)
+            .then(|| sys.mooring_stiffness.clone()),
+        ..SimulationConfig::default()
+    };
+    let memory = MemoryFunctions::compute(asm, &config.memory).ctx(|| "memory functions".into())?;
+    let wave = WaveInput::Components(case.sea.components());
+    let sim = Simulation::with_memory(asm, &memory, &wave, &config)?;
+    let state_space = sim.state_space().map(|f| StateSpaceSummary {
+        order: f.order,
+        fit_error: f.fit_error,
+        stable: f.stable,
+        max_pole: f.max_pole,
+    });
+    let dof_of = |p: usize| -> usize {
+        sys.ptos[p]
+            .direction
+            .iter()
+            .position(|&x| x != 0.0)
+            .expect("a PTO direction is not zero")
+    };
+    let (result, pto_description, hydraulic) = match nonlinear.map(|p| (p, &case.ptos[p].kind)) {
+        None => {
+            let pto = LinearPto::new(c, k)?;
+            let r = sim.run(&pto).ctx(|| "time-domain run".into())?;
+            (r, pto.describe(), None)
+        }
+        Some((p, PtoKind::Coulomb { force, latching_r })) => {
+            let mut pto = CoulombPto::on_dof(n, dof_of(p), *force, *latching_r)?;
+            if linear_active {
+                pto = pto.with_linear(LinearPto::new(c, k)?)?;
+            }
+            let r = sim.run(&pto).ctx(|| "time-domain run".into())?;
+            (r, pto.describe(), None)
+        }
+        Some((p, PtoKind::Hydraulic(spec))) => {
+            let (run, outcome) = hydraulic_run(&sim, spec, p, dof_of(p), n, progress)?;
+            let d = outcome.description.clone();
+            (run.result, d, Some(outcome))
+        }
+        Some((_, PtoKind::Linear)) => unreachable!("filtered"),
+    };
+    Ok(TimeRun {
+        result,
+        memory_window: sim.memory_window(),
+        memory_diagnostics: sim.memory_diagnostics().clone(),
+        state_space,
+        pto_description,
+        hydraulic,
+        settings: ts.clone(),
+        mooring_damped,
+    })
+}
+
+fn hydraulic_run(
+    sim: &Simulation,
+    spec: &crate::model::HydraulicSpec,
+    p: usize,
+    dof: usize,
+    n: usize,
+    progress: Option<Progress<'_>>,
+) -> Result<(HydraulicRun, HydraulicOutcome)> {
+    let thermal = ThermalOptions::default();
+    let mut config = spec.config;
+    let mut optimisation = None;
+    if let Some((lo, hi)) = spec.optimize_g {
+        let mut count = 0usize;
+        let mut progress = progress;
+        let rel_tol = 2e-3;
+        let m = optimize_control_g(
+            |g| {
+                let c = config.with_control_g(g)?;
+                let pw = run_hydraulic(sim, &c, dof, n, &thermal)?.summary.mean_power;
+                count += 1;
+                if let Some(f) = progress.as_mut() {
+                    f(count, g, pw);
+                }
+                Ok(pw)
+            },
+            lo,
+            hi,
+            rel_tol,
+        )?;
+        optimisation = Some(GOptimisation {
+            range: [lo, hi],
+            evaluations: m.evaluations,
+            optimum: m.x,
+            rel_tol,
+        });
+        config = config.with_control_g(m.x)?;
+    }
+    let run = run_hydraulic(sim, &config, dof, n, &thermal)?;
+    let outcome = HydraulicOutcome {
+        pto: p,
+        summary: run.summary,
+        thermal: run.thermal.clone(),
+        description: run.pto.describe(),
+        control_g: config.machine.control_g().unwrap_or(f64::NAN),
+        latching_r: config.latching_r,
+        optimisation,
+    };
+    Ok((run, outcome))
+}
+
+/// Statistics of a time-domain run.
+///
+/// Mean PTO power over the solver's averaging window: the solver's exact integral when one
+/// PTO is the only dissipator, else the trapezoid of `−f_p·ẏ_p` over the recorded samples of
+/// the same window for each linear PTO, the rest of the solver's integral for the nonlinear
+/// one; the hydraulic PTO's absorbed power is its own (3.93)–(3.94). In a regular wave the
+/// amplitudes are first harmonics at the wave frequency over the last whole wave periods
+/// after the ramp, in a sea `2σ`; standard deviations over all samples after the ramp.
+pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
+    let sys = &case.system;
+    let n = sys.assembly.n_dofs();
+    let res = &run.result;
+    let series = &res.series;
+    let t = &series.time;
+    let ramp = run.settings.ramp();
+    let (a0, a1) = (res.summary.averaging_start, res.summary.averaging_end);
+    let strokes: Vec<(Vec<f64>, Vec<f64>)> = sys
+        .ptos
+        .iter()
+        .map(|p| {
+            let proj = |v: &Vec<Vec<f64>>| -> Vec<f64> {
+                (0..t.len())
+                    .map(|s| (0..n).map(|i| p.direction[i] * v[i][s]).sum())
+                    .collect()
+            };
+            (proj(&series.position), proj(&series.velocity))
+        })
+        .collect();
+    let linear_power = |p: usize| -> f64 {
+        let lp = &sys.ptos[p];
+        let (y, u) = &strokes[p];
+        let f: Vec<f64> = (0..t.len())
+            .map(|s| (lp.damping * u[s] + lp.stiffness * y[s]) * u[s])
+            .collect();
+        window_mean(t, &f, a0, a1)
+    };
+    let np = sys.ptos.len();
+    let nonlinear = (0..np).find(|&p| case.ptos[p].kind != PtoKind::Linear);
+    let power: Vec<f64> = if let Some(h) = &run.hydraulic {
+        (0..np)
+            .map(|p| {
+                if p == h.pto {
+                    h.summary.mean_power
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    } else if np == 1 && !run.mooring_damped {
+        vec![res.summary.mean_pto_power]
+    } else if let Some(q) = nonlinear {
+        // The solver's integral is exact; the linear PTOs' and dampers' shares are sampled.
+        let mut rest = res.summary.mean_pto_power;
+        let mut out = vec![0.0; np];
+        for p in (0..np).filter(|&p| p != q) {
+            out[p] = linear_power(p);
+            rest -= out[p];
+        }
+        if run.mooring_damped {
+            let md = &sys.mooring_damping;
+            let f: Vec<f64> = (0..t.len())
+                .map(|s| {
+                    let v: Vec<f64> = (0..n).map(|i| series.velocity[i][s]).collect();
+                    (0..n)
+                        .flat_map(|i| (0..n).map(move |j| (i, j)))
+                        .map(|(i, j)| v[i] * md[(i, j)] * v[j])
+                        .sum()
+                })
+                .collect();
+            rest -= window_mean(t, &f, a0, a1);
+        }
+        out[q] = rest;
+        out
+    } else {
+        (0..np).map(linear_power).collect()
+    };
+    let after = |v: &[f64]| -> Vec<f64> {
+        t.iter()
+            .zip(v)
+            .filter(|(&ti, _)| ti >= ramp - 1e-9)
+            .map(|(_, &x)| x)
+            .collect()
+    };
+    let std_of = |v: &[f64]| std_dev(&after(v));
+    let std: Vec<f64> = (0..n).map(|i| std_of(&series.position[i])).collect();
+    let stroke_std: Vec<f64> = strokes.iter().map(|(y, _)| std_of(y)).collect();
+    let (amplitude, phase_deg, stroke_amplitude) = match &case.sea {
+        SeaState::Regular { omega, .. } => {
+            let w = *omega;
+            let (start, end) = harmonic_window(case, run)?;
+            let h = |v: &[f64]| first_harmonic(t, v, w, start, end);
+            let amp: Vec<(f64, f64)> = (0..n).map(|i| h(&series.position[i])).collect();
+            (
+                amp.iter().map(|a| a.0).collect::<Vec<_>>(),
+                amp.iter()
+                    .map(|a| Some(a.1.to_degrees()))
+                    .collect::<Vec<_>>(),
+                strokes.iter().map(|(y, _)| h(y).0).collect::<Vec<_>>(),
+            )
+        }
+        SeaState::Irregular { .. } => (
+            std.iter().map(|s| 2.0 * s).collect(),
+            vec![None; n],
+            stroke_std.iter().map(|s| 2.0 * s).collect(),
+        ),
+    };
+    let extra = (0..np)
+        .map(|p| {
+            let kind = case.ptos[p].kind.name().to_string();
+            match (&run.hydraulic, &case.ptos[p].kind) {
+                (Some(h), _) if h.pto == p => PtoExtra {
+                    kind,
+                    mean_machine_power: Some(h.summary.machine_power),
+                    p1_mean_bar: Some(h.summary.p1_mean / 1e5),
+                    p2_mean_bar: Some(h.summary.p2_mean / 1e5),
+                    held_fraction: Some(h.summary.held_fraction),
+                    events: Some(res.summary.events),
+                },
+                (_, PtoKind::Coulomb { .. }) => PtoExtra {
+                    kind,
+                    held_fraction: Some(res.summary.held_fraction),
+                    events: Some(res.summary.events),
+                    ..Default::default()
+                },
+                _ => PtoExtra {
+                    kind,
+                    ..Default::default()
+                },
+            }
+        })
+        .collect();
+    Ok(Stats {
+        amplitude,
+        std,
+        phase_deg,
+        power,
+        stroke_amplitude,
+        stroke_std,
+        extra,
+    })
+}
+
+/// The window `[start, end]` of the first harmonics in a regular wave: the last whole wave
+/// periods after the ramp.
+pub fn harmonic_window(case: &Case, run: &TimeRun) -> Result<(f64, f64)> {
+    let SeaState::Regular { omega, .. } = &case.sea else {
+        return Err(CaseError::Invalid("harmonics need a regular wave".into()));
+    };
+    let t = &run.result.series.time;
+    let period = std::f64::consts::TAU / omega;
+    let end = *t.last().unwrap_or(&0.0);
+    let whole = ((end - run.settings.ramp()) / period).floor();
+    if whole < 1.0 {
+        return Err(CaseError::Invalid(format!(
+            "the run has less than one wave period ({period:.4} s) after the ramp: lengthen duration"
+        )));
+    }
+    Ok((end - whole * period, end))
+}
+
+/// The results of [`run`].
+#[derive(Clone, Debug)]
+pub struct Results {
+    /// Per-DOF and per-PTO statistics.
+    pub stats: Stats,
+    /// The time-domain run, for a time-domain case.
+    pub time: Option<TimeRun>,
+}
+
+/// Choose the PTO coefficients and run the case in its domain.
+pub fn run(case: &mut Case, progress: Option<Progress<'_>>) -> Result<Results> {
+    choose_pto_coefficients(case)?;
+    match &case.domain {
+        Domain::Frequency => Ok(Results {
+            stats: frequency(case)?,
+            time: None,
+        }),
+        Domain::Time(_) => {
+            let tr = simulate(case, progress)?;
+            Ok(Results {
+                stats: time_stats(case, &tr)?,
+                time: Some(tr),
+            })
+        }
+    }
+}
+
+/// Incident wave power per metre of crest of the case's sea [W/m] (MODEL.md §1).
+pub fn wave_power(case: &Case) -> f64 {
+    let asm = &case.system.assembly;
+    case.sea
+        .power_per_metre(asm.depth(), asm.density(), asm.gravity())
+}
