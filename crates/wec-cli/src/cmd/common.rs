@@ -46,9 +46,10 @@ pub struct BodyArgs {
     /// ρ = 1000 kg/m³), a NEMOH directory or its `Nemoh.cal`, AQWA `.AH1`. Checked on import.
     #[arg(long, conflicts_with = "radius")]
     pub hydro: Option<PathBuf>,
-    /// Use `--hydro` data even when the import checks call them unusable.
+    /// Use `--hydro` data even when the import checks call them unusable (`--force` is the
+    /// Coulomb force level of `wec time --pto coulomb`).
     #[arg(long, requires = "hydro")]
-    pub force: bool,
+    pub force_hydro: bool,
     /// The mode of body 1 that the PTO drives when `--hydro` holds several DOFs (surge, sway,
     /// heave, roll, pitch or yaw); the model keeps that one DOF, as the chapter's heaving body.
     #[arg(long, default_value = "heave", requires = "hydro")]
@@ -63,11 +64,17 @@ impl BodyArgs {
     pub fn build(&self, radius_override: Option<f64>) -> Result<OneBody> {
         if let Some(path) = &self.hydro {
             let opts = wec_hydro::formats::ReadOptions {
-                force: self.force,
+                force: self.force_hydro,
                 ..Default::default()
             };
-            let d = wec_hydro::formats::read(path, &opts)
-                .with_context(|| format!("--hydro {}", path.display()))?;
+            let d = wec_hydro::formats::read(path, &opts).map_err(|e| {
+                anyhow::anyhow!(
+                    "--hydro {}: {}",
+                    path.display(),
+                    e.to_string()
+                        .replace("(override with --force)", "(override with --force-hydro)")
+                )
+            })?;
             let Some(mode) = Mode::parse(&self.mode) else {
                 bail!(
                     "--mode = '{}' is not allowed: expected surge, sway, heave, roll, pitch or yaw",
