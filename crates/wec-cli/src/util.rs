@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-pub use wec_waves::range::{finite, positive};
+pub use wec_waves::range::{finite, non_negative, positive};
 
 /// Parse a comma-separated list of positive finite numbers (`"0.1,0.2, 0.5"`).
 pub fn positive_list(flag: &str, s: &str) -> Result<Vec<f64>> {
