@@ -205,3 +205,71 @@ fn convert_writes_nothing_on_failure() {
     assert_eq!(worst_rel(&a["added_mass"], &b["added_mass"]), 0.0);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `wec bem` on the NEMOH/Capytaine mesh of the cylinder (depth 3 m) against WAMIT's
+/// coefficients read from data/bem-formats: the same 5 % bound as the other codes in
+/// wec-hydro's cross-code test (measured: 0.1–0.3 % in A33, B33, A11, B11, |F3| at 2–3 rad/s;
+/// docs/validation.md "Cross-code: the cylinder").
+#[test]
+fn wec_bem_on_the_cylinder_mesh_agrees_with_wamit() {
+    let dir = tmpdir("cyl");
+    let out = dir.join("cyl.json");
+    let o = out.to_str().unwrap();
+    let mesh = data("cylinder/mesh/cylinder.dat");
+    json_of(&[
+        "bem",
+        "--mesh",
+        mesh.as_str(),
+        "--omega",
+        "2,3",
+        "--depth",
+        "3",
+        "--density",
+        "1000",
+        "--gravity",
+        "9.81",
+        "--out",
+        o,
+        "--json",
+    ]);
+    let bem = json_of(&["hydro", "show", o, "--json"]);
+    let wamit = json_of(&[
+        "hydro",
+        "show",
+        data("cylinder/wamit/cyl.out").as_str(),
+        "--json",
+    ]);
+    let womega: Vec<f64> = wamit["omega"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    for (k, w) in [2.0f64, 3.0].iter().enumerate() {
+        // WAMIT's grid holds 2 and 3 rad/s to 1e-6.
+        let kw = womega.iter().position(|x| (x - w).abs() < 1e-4).unwrap();
+        for (key, i, j) in [
+            ("added_mass", 2, 2),
+            ("radiation_damping", 2, 2),
+            ("added_mass", 0, 0),
+            ("radiation_damping", 0, 0),
+        ] {
+            let b = bem[key][k][i][j].as_f64().unwrap();
+            let a = wamit[key][kw][i][j].as_f64().unwrap();
+            assert!(
+                (b / a - 1.0).abs() < 0.05,
+                "{key}[{i}][{j}] at {w}: wec bem {b} vs WAMIT {a}"
+            );
+        }
+        let f = |v: &serde_json::Value, k: usize| {
+            (v["excitation_re"][0][k][2].as_f64().unwrap().powi(2)
+                + v["excitation_im"][0][k][2].as_f64().unwrap().powi(2))
+            .sqrt()
+        };
+        assert!(
+            (f(&bem, k) / f(&wamit, kw) - 1.0).abs() < 0.05,
+            "|F3| at {w}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
