@@ -24,7 +24,8 @@ use wec_waves::{SeaState, SpectrumSpec};
 use crate::error::CaseError;
 use crate::hydraulic::{default_g_range, rename_fields, HydraulicParams, Machine};
 use crate::model::{
-    Case, Domain, HydroSource, PtoDef, PtoKind, PtoOptimize, Radiation, TimeSettings,
+    Case, Domain, DragTerm, EndStopSpec, HydroSource, PtoDef, PtoElements, PtoKind, PtoOptimize,
+    Radiation, TimeSettings,
 };
 
 type Result<T> = std::result::Result<T, CaseError>;
@@ -44,6 +45,8 @@ struct CaseToml {
     pto: Vec<Spanned<PtoToml>>,
     #[serde(default)]
     mooring: Vec<Spanned<MooringToml>>,
+    #[serde(default)]
+    drag: Vec<Spanned<DragToml>>,
     waves: Option<Spanned<WavesToml>>,
     analysis: Option<Spanned<AnalysisToml>>,
 }
@@ -127,6 +130,25 @@ struct PtoToml {
     motor_speed: Option<f64>,
     loss_k: Option<f64>,
     fluid_inertia: Option<f64>,
+    // Elements (MODEL.md §10).
+    max_force: Option<f64>,
+    declutch_within: Option<f64>,
+    stroke_limit: Option<[f64; 2]>,
+    end_stop_stiffness: Option<f64>,
+    end_stop_damping: Option<f64>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct DragToml {
+    body: String,
+    mode: Option<String>,
+    drag_coefficient: f64,
+    area: f64,
+    wave_velocity: Option<bool>,
+    point: Option<[f64; 3]>,
+    lever: Option<f64>,
+    direction: Option<[f64; 3]>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -587,7 +609,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             return Err(e("a PTO with this name is already defined".into()));
         }
         pto_names.push(pv.name.clone());
-        let (def, damping, stiffness) = pto_def(pv).map_err(|x| e(x.to_string()))?;
+        let (mut def, damping, stiffness) = pto_def(pv).map_err(|x| e(x.to_string()))?;
+        def.elements = pto_elements(pv).map_err(|x| e(x.to_string()))?;
         let mode =
             parse_mode(pv.mode.as_deref().unwrap_or("heave")).map_err(|x| e(x.to_string()))?;
         let lp = match (&pv.between, &pv.body) {
@@ -606,16 +629,6 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 .map_err(|x| e(x.to_string()))?,
             _ => return Err(e("give either between = [\"A\", \"B\"] (relative motion) or body = \"A\" (to the ground)".into())),
         };
-        if matches!(def.kind, PtoKind::Hydraulic(_))
-            && lp.direction.iter().filter(|&&x| x != 0.0).count() != 1
-        {
-            return Err(e("kind = \"hydraulic\" acts between one body and the ground (body = \"A\") in this version; a relative hydraulic PTO is not supported yet".into()));
-        }
-        if matches!(def.kind, PtoKind::Coulomb { .. })
-            && lp.direction.iter().filter(|&&x| x != 0.0).count() != 1
-        {
-            return Err(e("kind = \"coulomb\"/\"latching\" acts between one body and the ground (body = \"A\") in this version; a relative Coulomb PTO is not supported yet".into()));
-        }
         system.ptos.push(lp);
         ptos.push((def, cx.line(p)));
     }
@@ -637,6 +650,30 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             .map_err(|x| e(x.to_string()))?;
     }
 
+    // Drag.
+    let mut drag = Vec::new();
+    for d in &raw.drag {
+        let dv = d.get_ref();
+        let e = |x: String| cx.err(d, format!("drag on '{}': {x}", dv.body));
+        let mode =
+            parse_mode(dv.mode.as_deref().unwrap_or("heave")).map_err(|x| e(x.to_string()))?;
+        let dof = system
+            .assembly
+            .dof_of(&dv.body, mode)
+            .map_err(|x| e(x.to_string()))?;
+        let mut spec = wec_freq::drag::DragSpec::new(dof, dv.drag_coefficient, dv.area);
+        spec.lever = dv.lever;
+        spec.direction = dv.direction;
+        spec.point = dv.point;
+        spec.wave_velocity = dv.wave_velocity.unwrap_or(true);
+        let term = wec_freq::drag::QuadraticDrag::new(&system.assembly, &spec)
+            .map_err(|x| e(x.to_string()))?;
+        drag.push(DragTerm {
+            body: dv.body.clone(),
+            term,
+        });
+    }
+
     // Waves.
     let Some(w) = &raw.waves else {
         return Err(cx.file_err("no [waves] table"));
@@ -650,6 +687,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         system,
         ptos: ptos.iter().map(|(d, _)| d.clone()).collect(),
         extra_mass: None,
+        drag,
         sea,
         domain,
         coupling,
@@ -773,6 +811,7 @@ fn pto_def(pv: &PtoToml) -> Result<(PtoDef, f64, f64)> {
                 PtoDef {
                     kind: PtoKind::Linear,
                     optimize,
+                    ..Default::default()
                 },
                 damping,
                 stiffness,
@@ -805,7 +844,7 @@ fn pto_def(pv: &PtoToml) -> Result<(PtoDef, f64, f64)> {
             (
                 PtoDef {
                     kind: k,
-                    optimize: None,
+                    ..Default::default()
                 },
                 damping,
                 stiffness,
@@ -897,7 +936,7 @@ fn pto_def(pv: &PtoToml) -> Result<(PtoDef, f64, f64)> {
             (
                 PtoDef {
                     kind: PtoKind::Hydraulic(Box::new(spec)),
-                    optimize: None,
+                    ..Default::default()
                 },
                 0.0,
                 0.0,
@@ -908,6 +947,39 @@ fn pto_def(pv: &PtoToml) -> Result<(PtoDef, f64, f64)> {
                 "kind = '{o}' is not one of linear, coulomb, latching, hydraulic"
             )))
         }
+    })
+}
+
+/// Saturation, declutching and end stops of a PTO table.
+fn pto_elements(pv: &PtoToml) -> Result<PtoElements> {
+    let max_force = pv.max_force.map(|f| positive("max_force", f)).transpose()?;
+    let declutch_within = pv
+        .declutch_within
+        .map(|x| non_negative("declutch_within", x))
+        .transpose()?;
+    let end_stop = match (pv.stroke_limit, pv.end_stop_stiffness) {
+        (None, None) if pv.end_stop_damping.is_none() => None,
+        (Some([lower, upper]), Some(k)) => Some(
+            EndStopSpec::new(lower, upper, k, pv.end_stop_damping.unwrap_or(0.0)).map_err(|x| {
+                CaseError::Invalid(
+                    x.to_string()
+                        .replace("end stop lower", "stroke_limit lower")
+                        .replace("end stop upper", "stroke_limit upper")
+                        .replace("end stop stiffness", "end_stop_stiffness")
+                        .replace("end stop damping", "end_stop_damping"),
+                )
+            })?,
+        ),
+        _ => {
+            return Err(CaseError::Invalid(
+                "end stops need stroke_limit = [LOWER, UPPER] [m or rad] and end_stop_stiffness [N/m] (end_stop_damping [N s/m] optional)".into(),
+            ))
+        }
+    };
+    Ok(PtoElements {
+        max_force,
+        declutch_within,
+        end_stop,
     })
 }
 

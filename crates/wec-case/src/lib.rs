@@ -25,6 +25,7 @@ pub mod stats;
 
 pub use error::CaseError;
 pub use model::{
-    Case, Domain, HydraulicSpec, HydroSource, PtoDef, PtoKind, PtoOptimize, Radiation, TimeSettings,
+    Case, Domain, DragTerm, EndStopSpec, HydraulicSpec, HydroSource, PtoDef, PtoElements, PtoKind,
+    PtoOptimize, Radiation, TimeSettings,
 };
 pub use run::{run, Results, Stats, TimeRun};

@@ -58,9 +58,10 @@ pub struct HydraulicSpec {
 }
 
 /// The nonlinear element of a PTO (its linear part, C and K, is in [`Case::system`]).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub enum PtoKind {
     /// Linear damper and spring only: `f = −C ẏ − K y` (3.12, 3.70).
+    #[default]
     Linear,
     /// Coulomb damping `−Φ sign(ẏ)` with latching release factor R ≥ 1 (3.92).
     Coulomb {
@@ -93,14 +94,61 @@ impl PtoKind {
     }
 }
 
+/// End stops on a PTO's stroke (MODEL.md §10, (10.2)): Kelvin–Voigt contacts at
+/// `lower < 0 < upper` [m or rad] from the equilibrium position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndStopSpec {
+    /// Lower stroke limit [m or rad] (< 0).
+    pub lower: f64,
+    /// Upper stroke limit [m or rad] (> 0).
+    pub upper: f64,
+    /// Contact stiffness k_s [N/m] (> 0).
+    pub stiffness: f64,
+    /// Contact damping c_s [N s/m] (≥ 0).
+    pub damping: f64,
+}
+
+impl EndStopSpec {
+    /// Validated end stops (a stop inside the equilibrium position is an error).
+    pub fn new(lower: f64, upper: f64, stiffness: f64, damping: f64) -> Result<Self, CaseError> {
+        wec_time::EndStop::new(&[1.0], lower, upper, stiffness, damping)?;
+        Ok(EndStopSpec {
+            lower,
+            upper,
+            stiffness,
+            damping,
+        })
+    }
+}
+
+/// Elements that modify a PTO (MODEL.md §10), time domain.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PtoElements {
+    /// Force saturation `|F| ≤ F_max` [N] (10.1).
+    pub max_force: Option<f64>,
+    /// Declutching (10.3): the PTO is off on return strokes beyond `x_on` [m] (≥ 0).
+    pub declutch_within: Option<f64>,
+    /// End stops (10.2), their impacts counted.
+    pub end_stop: Option<EndStopSpec>,
+}
+
+impl PtoElements {
+    /// True when any element is present.
+    pub fn any(&self) -> bool {
+        self.max_force.is_some() || self.declutch_within.is_some() || self.end_stop.is_some()
+    }
+}
+
 /// One PTO of a case: its name, nonlinear element and coefficient choice, parallel to
 /// [`MultiBody::ptos`] (which holds its direction and linear C, K).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct PtoDef {
     /// The nonlinear element.
     pub kind: PtoKind,
     /// How C (and K) are chosen before the run, if not given.
     pub optimize: Option<PtoOptimize>,
+    /// Saturation, declutching, end stops.
+    pub elements: PtoElements,
 }
 
 /// The radiation force model of a time-domain run.
@@ -220,6 +268,16 @@ pub enum Domain {
     Time(TimeSettings),
 }
 
+/// A quadratic viscous drag term of a case (MODEL.md §9): `½ρC_dA|u − u_w|(u − u_w)` on one
+/// DOF of one body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DragTerm {
+    /// The body's name.
+    pub body: String,
+    /// The term, validated against the case's model.
+    pub term: wec_freq::drag::QuadraticDrag,
+}
+
 /// A fully resolved, validated case.
 #[derive(Clone)]
 pub struct Case {
@@ -234,6 +292,9 @@ pub struct Case {
     /// Extra rigid mass matrix added to the bodies (n × n) [kg, …], e.g. the submerged mass
     /// of Exercise 3.2 (frequency domain).
     pub extra_mass: Option<DMatrix<f64>>,
+    /// Quadratic drag terms (time domain: the force itself; frequency domain: its equivalent
+    /// linearisation, iterated to convergence).
+    pub drag: Vec<DragTerm>,
     /// The waves.
     pub sea: SeaState,
     /// The analysis.
@@ -265,6 +326,34 @@ impl Case {
         {
             return Err(CaseError::Invalid(
                 "optimize = \"damping,stiffness\" needs a regular wave (use optimize = \"damping\" in an irregular sea)".into(),
+            ));
+        }
+        for (p, def) in self.ptos.iter().enumerate() {
+            let name = &self.system.ptos[p].name;
+            if def.elements.any() && self.domain == Domain::Frequency {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': max_force, declutch_within and stroke_limit need [analysis] domain = \"time\""
+                )));
+            }
+            if def.elements.any() && matches!(def.kind, PtoKind::Hydraulic(_)) {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': max_force, declutch_within and stroke_limit are not supported on a hydraulic PTO in this version"
+                )));
+            }
+            if def.elements.declutch_within.is_some() && def.kind != PtoKind::Linear {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': declutch_within needs kind = \"linear\" (a Coulomb element cannot be declutched)"
+                )));
+            }
+        }
+        if !self.drag.is_empty()
+            && self
+                .ptos
+                .iter()
+                .any(|p| matches!(p.kind, PtoKind::Hydraulic(_)))
+        {
+            return Err(CaseError::Invalid(
+                "[[drag]] with a hydraulic PTO is not supported in this version".into(),
             ));
         }
         let nonlinear: Vec<usize> = (0..self.ptos.len())

@@ -7,12 +7,13 @@ use serde::Serialize;
 use wec_freq::Device;
 use wec_hydro::Hydrodynamics;
 use wec_time::hydraulic::{
-    optimize_control_g, run_hydraulic, HydraulicRun, RunSummary, ThermalOptions, ThermalSolution,
+    optimize_control_g, run_hydraulic_along, HydraulicRun, RunSummary, ThermalOptions,
+    ThermalSolution,
 };
 use wec_time::memory::MemoryDiagnostics;
 use wec_time::{
-    Averaging, CoulombPto, LinearPto, MemoryFunctions, Pto, RadiationMethod, Simulation,
-    SimulationConfig, SimulationResult, WaveInput,
+    Averaging, CoulombPto, Declutched, EndStop, LinearPto, MemoryFunctions, Pto, PtoSet,
+    RadiationMethod, Saturated, Simulation, SimulationConfig, SimulationResult, WaveInput,
 };
 use wec_waves::SeaState;
 
@@ -37,6 +38,8 @@ pub struct PtoExtra {
     pub held_fraction: Option<f64>,
     /// Coulomb/latching/hydraulic: stick–slip events.
     pub events: Option<usize>,
+    /// End stops: impacts counted.
+    pub end_stop_impacts: Option<usize>,
 }
 
 /// Per-DOF and per-PTO statistics of a run.
@@ -57,6 +60,8 @@ pub struct Stats {
     pub stroke_std: Vec<f64>,
     /// Per PTO: kind and nonlinear results.
     pub extra: Vec<PtoExtra>,
+    /// Mean power the drag terms take from the bodies [W] (with `[[drag]]`).
+    pub drag_power: Option<f64>,
 }
 
 /// Apply the `optimize` settings of the PTOs, in order (each given the ones before it).
@@ -114,6 +119,9 @@ pub fn frequency(case: &Case) -> Result<Stats> {
         };
         np
     ];
+    if !case.drag.is_empty() {
+        return frequency_with_drag(case, &dev, extra);
+    }
     match &case.sea {
         SeaState::Regular {
             omega, amplitude, ..
@@ -136,6 +144,7 @@ pub fn frequency(case: &Case) -> Result<Stats> {
                     .map(|p| p.displacement.norm() / 2f64.sqrt())
                     .collect(),
                 extra,
+                drag_power: None,
             })
         }
         SeaState::Irregular { components, .. } => {
@@ -158,9 +167,80 @@ pub fn frequency(case: &Case) -> Result<Stats> {
                 stroke_amplitude: sstd.iter().map(|s| 2.0 * s).collect(),
                 stroke_std: sstd,
                 extra,
+                drag_power: None,
             })
         }
     }
+}
+
+/// The frequency domain with quadratic drag: the drag terms replaced by their equivalent
+/// linear dampers (describing function in a regular wave, stochastic linearisation in a sea,
+/// MODEL.md §9), iterated to convergence (`wec_freq::drag`).
+fn frequency_with_drag(case: &Case, dev: &Device<'_>, extra: Vec<PtoExtra>) -> Result<Stats> {
+    let terms: Vec<_> = case.drag.iter().map(|d| d.term.clone()).collect();
+    let components = case.sea.components();
+    let r = dev.respond_with_drag(
+        &terms,
+        &components,
+        &wec_freq::drag::DragLinearisationOptions::default(),
+    )?;
+    let n = dev.n();
+    let regular = case.sea.is_regular();
+    let stroke_size: Vec<f64> = dev
+        .ptos
+        .iter()
+        .map(|p| {
+            let var: f64 = r
+                .displacement
+                .iter()
+                .map(|x| {
+                    let y: num_complex::Complex64 = p
+                        .direction
+                        .iter()
+                        .zip(x.iter())
+                        .map(|(e, xi)| xi * *e)
+                        .sum();
+                    y.norm_sqr()
+                })
+                .sum();
+            if regular {
+                var.sqrt()
+            } else {
+                (0.5 * var).sqrt()
+            }
+        })
+        .collect();
+    let size: Vec<f64> = (0..n).map(|i| r.displacement_size[i]).collect();
+    let (amplitude, std, stroke_amplitude, stroke_std, phase_deg) = if regular {
+        (
+            size.clone(),
+            size.iter().map(|x| x / 2f64.sqrt()).collect(),
+            stroke_size.clone(),
+            stroke_size.iter().map(|x| x / 2f64.sqrt()).collect(),
+            r.displacement[0]
+                .iter()
+                .map(|x| Some(x.arg().to_degrees()))
+                .collect(),
+        )
+    } else {
+        (
+            size.iter().map(|s| 2.0 * s).collect(),
+            size.clone(),
+            stroke_size.iter().map(|s| 2.0 * s).collect(),
+            stroke_size.clone(),
+            vec![None; n],
+        )
+    };
+    Ok(Stats {
+        amplitude,
+        std,
+        phase_deg,
+        power: r.pto_power.clone(),
+        stroke_amplitude,
+        stroke_std,
+        extra,
+        drag_power: Some(r.drag_power.iter().sum()),
+    })
 }
 
 /// The state-space fit of a run, summarised.
@@ -227,6 +307,13 @@ pub struct TimeRun {
     pub settings: TimeSettings,
     /// Whether mooring dampers were part of the solver's linear PTO.
     pub mooring_damped: bool,
+    /// Per PTO, its mean power from its own work integral, when the PTOs ran as a set of
+    /// force elements (saturation, declutching, end stops).
+    pub member_powers: Option<Vec<f64>>,
+    /// Per PTO, the impacts on its end stops (if it has them).
+    pub end_stop_impacts: Vec<Option<usize>>,
+    /// Mean power the drag terms take from the bodies [W], with `[[drag]]`.
+    pub drag_power: Option<f64>,
 }
 
 /// Progress of an optimisation: (evaluation, parameter, value).
@@ -259,6 +346,7 @@ pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> 
     let mooring_damped = sys.mooring_damping.iter().any(|&x| x != 0.0);
     c += &sys.mooring_damping;
     let linear_active = c.iter().chain(k.iter()).any(|&x| x != 0.0);
+    let elements = case.ptos.iter().any(|p| p.elements.any()) || !case.drag.is_empty();
     if hydraulic.is_some() && linear_active {
         return Err(CaseError::Invalid(
             "a hydraulic PTO cannot yet be combined with linear PTOs or mooring dampers in one case (mooring springs are allowed)".into(),
@@ -280,7 +368,7 @@ pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> 
         ramp: (ts.ramp() > 0.0).then_some(ts.ramp()),
         averaging,
         // The hydraulic summary needs the state at the start of the averaging window.
-        record_every: if hydraulic.is_some() {
+        record_every: if hydraulic.is_some() || elements {
             1
         } else {
             ts.record_every()
@@ -302,21 +390,39 @@ pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> 
         stable: f.stable,
         max_pole: f.max_pole,
     });
-    let dof_of = |p: usize| -> usize {
-        sys.ptos[p]
-            .direction
-            .iter()
-            .position(|&x| x != 0.0)
-            .expect("a PTO direction is not zero")
-    };
+    let direction = |p: usize| -> Vec<f64> { sys.ptos[p].direction.iter().copied().collect() };
+    let np = sys.ptos.len();
+    let mut member_powers = None;
+    let mut end_stop_impacts = vec![None; np];
+    let mut drag_power = None;
     let (result, pto_description, hydraulic) = match nonlinear.map(|p| (p, &case.ptos[p].kind)) {
+        _ if elements => {
+            let set = pto_set(case, &wave, ts)?;
+            let r = sim.run(&set).ctx(|| "time-domain run".into())?;
+            let powers = set.mean_powers(&r)?;
+            member_powers = Some(powers[..np].to_vec());
+            drag_power = set
+                .names()
+                .iter()
+                .position(|x| x == DRAG)
+                .map(|k| powers[k]);
+            for (p, slot) in end_stop_impacts.iter_mut().enumerate() {
+                if case.ptos[p].elements.end_stop.is_some() {
+                    *slot = wec_time::EndStop::impacts_in(
+                        &r.series,
+                        &format!("{}{END_STOP}.end_stop_penetration", sys.ptos[p].name),
+                    );
+                }
+            }
+            (r, set.describe(), None)
+        }
         None => {
             let pto = LinearPto::new(c, k)?;
             let r = sim.run(&pto).ctx(|| "time-domain run".into())?;
             (r, pto.describe(), None)
         }
         Some((p, PtoKind::Coulomb { force, latching_r })) => {
-            let mut pto = CoulombPto::on_dof(n, dof_of(p), *force, *latching_r)?;
+            let mut pto = coulomb(direction(p), *force, *latching_r)?;
             if linear_active {
                 pto = pto.with_linear(LinearPto::new(c, k)?)?;
             }
@@ -324,7 +430,7 @@ pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> 
             (r, pto.describe(), None)
         }
         Some((p, PtoKind::Hydraulic(spec))) => {
-            let (run, outcome) = hydraulic_run(&sim, spec, p, dof_of(p), n, progress)?;
+            let (run, outcome) = hydraulic_run(&sim, spec, p, &direction(p), progress)?;
             let d = outcome.description.clone();
             (run.result, d, Some(outcome))
         }
@@ -339,15 +445,108 @@ pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> 
         hydraulic,
         settings: ts.clone(),
         mooring_damped,
+        member_powers,
+        end_stop_impacts,
+        drag_power,
     })
+}
+
+/// Name of the drag member in a [`PtoSet`].
+const DRAG: &str = "drag";
+
+/// Suffix of the end-stop member of a PTO in a [`PtoSet`].
+const END_STOP: &str = "_end_stop";
+
+/// A Coulomb element of force `force` and release factor `r` along `direction`.
+fn coulomb(direction: Vec<f64>, force: f64, r: f64) -> Result<CoulombPto> {
+    let n = direction.len();
+    let mut pto = CoulombPto::on_dof(n, 0, force, r)?;
+    pto.element.direction = direction;
+    pto.element.validate(n)?;
+    Ok(pto)
+}
+
+/// The PTOs of a case as a set of force elements (each with its own work integral): every
+/// PTO along its direction, wrapped in declutching (10.3) and saturation (10.1) as given,
+/// its end stops (10.2) as a member of their own, and the mooring dampers.
+fn pto_set(case: &Case, wave: &WaveInput, ts: &TimeSettings) -> Result<PtoSet> {
+    let sys = &case.system;
+    let n = sys.assembly.n_dofs();
+    let mut set = PtoSet::new(n);
+    for (p, lp) in sys.ptos.iter().enumerate() {
+        let dir: Vec<f64> = lp.direction.iter().copied().collect();
+        let eet = &lp.direction * lp.direction.transpose();
+        let linear = LinearPto::new(&eet * lp.damping, &eet * lp.stiffness)?;
+        let has_linear = lp.damping != 0.0 || lp.stiffness != 0.0;
+        let mut base: Box<dyn Pto> = match &case.ptos[p].kind {
+            PtoKind::Linear => Box::new(linear),
+            PtoKind::Coulomb { force, latching_r } => {
+                let mut c = coulomb(dir.clone(), *force, *latching_r)?;
+                if has_linear {
+                    c = c.with_linear(linear)?;
+                }
+                Box::new(c)
+            }
+            PtoKind::Hydraulic(_) => {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{}': elements on a hydraulic PTO are not supported",
+                    lp.name
+                )))
+            }
+        };
+        let el = &case.ptos[p].elements;
+        if let Some(x) = el.declutch_within {
+            base = Box::new(Declutched::new(base, &dir, x)?);
+        }
+        if let Some(f) = el.max_force {
+            base = Box::new(Saturated::new(base, &dir, f)?);
+        }
+        set.push(&lp.name, base)?;
+    }
+    for (p, lp) in sys.ptos.iter().enumerate() {
+        if let Some(es) = &case.ptos[p].elements.end_stop {
+            let dir: Vec<f64> = lp.direction.iter().copied().collect();
+            set.push(
+                &format!("{}{END_STOP}", lp.name),
+                Box::new(EndStop::new(
+                    &dir,
+                    es.lower,
+                    es.upper,
+                    es.stiffness,
+                    es.damping,
+                )?),
+            )?;
+        }
+    }
+    if !case.drag.is_empty() {
+        let terms: Vec<_> = case.drag.iter().map(|d| d.term.clone()).collect();
+        set.push(
+            DRAG,
+            Box::new(wec_time::DragForce::new(
+                &sys.assembly,
+                &terms,
+                wave,
+                (ts.ramp() > 0.0).then_some(ts.ramp()),
+            )?),
+        )?;
+    }
+    if sys.mooring_damping.iter().any(|&x| x != 0.0) {
+        set.push(
+            "moorings",
+            Box::new(LinearPto::new(
+                sys.mooring_damping.clone(),
+                DMatrix::zeros(n, n),
+            )?),
+        )?;
+    }
+    Ok(set)
 }
 
 fn hydraulic_run(
     sim: &Simulation,
     spec: &crate::model::HydraulicSpec,
     p: usize,
-    dof: usize,
-    n: usize,
+    direction: &[f64],
     progress: Option<Progress<'_>>,
 ) -> Result<(HydraulicRun, HydraulicOutcome)> {
     let thermal = ThermalOptions::default();
@@ -360,7 +559,9 @@ fn hydraulic_run(
         let m = optimize_control_g(
             |g| {
                 let c = config.with_control_g(g)?;
-                let pw = run_hydraulic(sim, &c, dof, n, &thermal)?.summary.mean_power;
+                let pw = run_hydraulic_along(sim, &c, direction, &thermal)?
+                    .summary
+                    .mean_power;
                 count += 1;
                 if let Some(f) = progress.as_mut() {
                     f(count, g, pw);
@@ -379,7 +580,7 @@ fn hydraulic_run(
         });
         config = config.with_control_g(m.x)?;
     }
-    let run = run_hydraulic(sim, &config, dof, n, &thermal)?;
+    let run = run_hydraulic_along(sim, &config, direction, &thermal)?;
     let outcome = HydraulicOutcome {
         pto: p,
         summary: run.summary,
@@ -430,7 +631,9 @@ pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
     };
     let np = sys.ptos.len();
     let nonlinear = (0..np).find(|&p| case.ptos[p].kind != PtoKind::Linear);
-    let power: Vec<f64> = if let Some(h) = &run.hydraulic {
+    let power: Vec<f64> = if let Some(mp) = &run.member_powers {
+        mp.clone()
+    } else if let Some(h) = &run.hydraulic {
         (0..np)
             .map(|p| {
                 if p == h.pto {
@@ -509,6 +712,7 @@ pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
                     p2_mean_bar: Some(h.summary.p2_mean / 1e5),
                     held_fraction: Some(h.summary.held_fraction),
                     events: Some(res.summary.events),
+                    end_stop_impacts: None,
                 },
                 (_, PtoKind::Coulomb { .. }) => PtoExtra {
                     kind,
@@ -522,6 +726,11 @@ pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
                 },
             }
         })
+        .zip(&run.end_stop_impacts)
+        .map(|(mut x, &i)| {
+            x.end_stop_impacts = i;
+            x
+        })
         .collect();
     Ok(Stats {
         amplitude,
@@ -531,6 +740,7 @@ pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
         stroke_amplitude,
         stroke_std,
         extra,
+        drag_power: run.drag_power,
     })
 }
 

@@ -132,6 +132,7 @@ impl OneBody {
             system,
             ptos: vec![pto],
             extra_mass: None,
+            drag: Vec::new(),
             sea,
             domain,
             coupling: true,

@@ -114,6 +114,7 @@ pub fn case(a: &FreqArgs) -> Result<(wec_case::Case, single::OneBody)> {
             Some(OneBodyOptimize::Pto(o)) => Some(o),
             _ => None,
         },
+        ..Default::default()
     };
     let mut case = body
         .case(def, damping, stiffness, sea, Domain::Frequency)

@@ -215,6 +215,9 @@ fn report(case: &Case, s: &Stats, extra: Map<String, Value>) -> Report {
         ));
     }
     text.push_str(&format!("  total mean power {total:.6e} W\n"));
+    if let Some(d) = s.drag_power {
+        text.push_str(&format!("  mean power taken by drag {d:.6e} W\n"));
+    }
     let mut json = json!({
         "case": case.path.as_ref().map(|p| p.display().to_string()),
         "title": case.title,
@@ -231,6 +234,9 @@ fn report(case: &Case, s: &Stats, extra: Map<String, Value>) -> Report {
     if let Value::Object(m) = &mut json {
         for (k, v) in extra {
             m.insert(k, v);
+        }
+        if let Some(d) = s.drag_power {
+            m.insert("drag_power".into(), json!(d));
         }
     }
     Report::new(json, text)

@@ -164,6 +164,7 @@ impl TimeArgs {
         let def = PtoDef {
             kind,
             optimize: None,
+            ..Default::default()
         };
         let case = body
             .case(def, c, k, sea, Domain::Time(settings))

@@ -31,7 +31,7 @@ pub use pto::{
     STATE_P1, STATE_P2, STATE_VOL1,
 };
 pub use results::{check_gas, check_gas_pressures, RunSummary};
-pub use run::{run_hydraulic, run_once, summarise, HydraulicRun};
+pub use run::{run_hydraulic, run_hydraulic_along, run_once, summarise, HydraulicRun};
 pub use study::{
     brent_maximize, coulomb_grid, grid_r_g, hydraulic_power, optimize_control_g, optimize_g_for_r,
     optimize_g_over_r, par_grid, par_map, ControlOptimum, CoulombPoint, GSearch, Maximum, Progress,

@@ -66,7 +66,9 @@ pub struct MotionStats {
     pub max_velocity: f64,
 }
 
-/// The hydraulic PTO of Fig. 3.14 acting on one DOF (heave) of an `n`-DOF model.
+/// The hydraulic PTO of Fig. 3.14 acting along a stroke direction `d` of an `n`-DOF model:
+/// one DOF (heave, `d = e_k`) or the relative motion of two bodies (`d = e_i − e_j`, (3.70)).
+/// The ram velocity is `u = dᵀξ'` and its force `Sc (p1 − p2)` (plus losses) acts as `f d`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HydraulicPto {
     /// Circuit parameters.
@@ -77,6 +79,7 @@ pub struct HydraulicPto {
     pub initial_vol1: f64,
     n: usize,
     dof: usize,
+    d: Vec<f64>,
 }
 
 impl HydraulicPto {
@@ -105,14 +108,29 @@ impl HydraulicPto {
         charge: GasCharge,
         initial_vol1: f64,
     ) -> Result<Self, HydraulicError> {
+        let d = crate::elements::dof_direction(n, dof)?;
+        Self::along(&d, config, charge, initial_vol1)
+    }
+
+    /// The PTO acting along the stroke direction `direction` (length `n`, finite, not all
+    /// zero): `e_k` for DOF k, `e_i − e_j` between two bodies (3.70).
+    pub fn along(
+        direction: &[f64],
+        config: HydraulicConfig,
+        charge: GasCharge,
+        initial_vol1: f64,
+    ) -> Result<Self, HydraulicError> {
         config.validate()?;
-        if dof >= n {
-            return Err(HydraulicError::out_of_range(
-                "hydraulic PTO dof",
-                dof,
-                &format!("0 ≤ dof < {n}"),
-            ));
+        let n = direction.len();
+        crate::pto::CoulombElement {
+            direction: direction.to_vec(),
+            release_factor: config.latching_r,
         }
+        .validate(n)?;
+        let dof = direction
+            .iter()
+            .position(|&x| x != 0.0)
+            .expect("validated: not all zero");
         for (f, v) in [("theta1", charge.theta1), ("theta2", charge.theta2)] {
             super::error::positive(f, v)?;
         }
@@ -131,12 +149,24 @@ impl HydraulicPto {
             initial_vol1,
             n,
             dof,
+            d: direction.to_vec(),
         })
     }
 
-    /// The DOF index the ram acts on.
+    /// The first DOF index the ram acts on (the DOF itself for a one-DOF stroke).
     pub fn dof(&self) -> usize {
         self.dof
+    }
+
+    /// The stroke direction `d`.
+    pub fn direction(&self) -> &[f64] {
+        &self.d
+    }
+
+    /// Stroke velocity `u = dᵀξ'`.
+    #[inline]
+    fn stroke_velocity(&self, v: &[f64]) -> f64 {
+        self.d.iter().zip(v).map(|(a, b)| a * b).sum()
     }
 
     /// The time averages between two snapshots `(t, z)` of the internal state (e.g. the end
@@ -276,15 +306,16 @@ impl Pto for HydraulicPto {
     fn smooth_force(&self, _t: f64, _x: &[f64], v: &[f64], _z: &[f64], force: &mut [f64]) {
         force.iter_mut().for_each(|f| *f = 0.0);
         if self.config.loss_k > 0.0 {
-            force[self.dof] = self.config.loss_force(v[self.dof]);
+            let f = self.config.loss_force(self.stroke_velocity(v));
+            for (fi, di) in force.iter_mut().zip(&self.d) {
+                *fi = f * di;
+            }
         }
     }
 
     fn coulomb(&self) -> Option<CoulombElement> {
-        let mut d = vec![0.0; self.n];
-        d[self.dof] = 1.0;
         Some(CoulombElement {
-            direction: d,
+            direction: self.d.clone(),
             release_factor: self.config.latching_r,
         })
     }
@@ -300,7 +331,7 @@ impl Pto for HydraulicPto {
         let vol2 = acc.v0 - vol1;
         let (p1, p2) = (z[STATE_P1], z[STATE_P2]);
         let dp = p1 - p2;
-        let u = v[self.dof];
+        let u = self.stroke_velocity(v);
         let q = c.ram_flow(u);
         let qm = c.machine.flow(c.ram_area, dp);
         let pm = dp.max(0.0) * qm;
@@ -341,9 +372,9 @@ impl Pto for HydraulicPto {
     fn added_mass(&self) -> Option<DMatrix<f64>> {
         let mi = self.config.fluid_added_mass();
         if mi > 0.0 {
-            let mut m = DMatrix::zeros(self.n, self.n);
-            m[(self.dof, self.dof)] = mi;
-            Some(m)
+            Some(DMatrix::from_fn(self.n, self.n, |i, j| {
+                mi * self.d[i] * self.d[j]
+            }))
         } else {
             None
         }

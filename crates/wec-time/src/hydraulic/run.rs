@@ -63,10 +63,30 @@ pub fn summarise(
         )));
     }
     let d = pto.dof();
-    let motion = MotionStats {
-        held_fraction: result.summary.held_fraction,
-        max_displacement: result.summary.max_displacement[d],
-        max_velocity: result.summary.max_velocity[d],
+    let unit =
+        pto.direction().iter().filter(|&&x| x != 0.0).count() == 1 && pto.direction()[d] == 1.0;
+    let motion = if unit {
+        MotionStats {
+            held_fraction: result.summary.held_fraction,
+            max_displacement: result.summary.max_displacement[d],
+            max_velocity: result.summary.max_velocity[d],
+        }
+    } else {
+        // A relative stroke: its extremes over the recorded samples.
+        let ts = &result.series;
+        let stroke = |v: &Vec<Vec<f64>>, k: usize| -> f64 {
+            pto.direction().iter().zip(v).map(|(a, s)| a * s[k]).sum()
+        };
+        let max_of = |v: &Vec<Vec<f64>>| {
+            (0..ts.len())
+                .map(|k| stroke(v, k).abs())
+                .fold(0.0, f64::max)
+        };
+        MotionStats {
+            held_fraction: result.summary.held_fraction,
+            max_displacement: max_of(&ts.position),
+            max_velocity: max_of(&ts.velocity),
+        }
     };
     let mut s = pto.summary((t0, &z0), (t1, &result.final_pto_state), &motion)?;
     // Largest HP pressure at the step ends of the window (the solver tracks every step,
@@ -88,13 +108,25 @@ pub fn run_hydraulic(
     n_dofs: usize,
     opts: &ThermalOptions,
 ) -> Result<HydraulicRun, HydraulicError> {
+    let d = crate::elements::dof_direction(n_dofs, dof)?;
+    run_hydraulic_along(sim, config, &d, opts)
+}
+
+/// As [`run_hydraulic`] for the PTO along the stroke direction `direction` (e.g. the
+/// relative heave `e_i − e_j` of two bodies, (3.70)).
+pub fn run_hydraulic_along(
+    sim: &Simulation,
+    config: &HydraulicConfig,
+    direction: &[f64],
+    opts: &ThermalOptions,
+) -> Result<HydraulicRun, HydraulicError> {
     config.validate()?;
     let sol = solve_gas_charge(
         &config.accumulators,
         config.gas_temperature,
         opts,
         |charge, init| {
-            let pto = HydraulicPto::on_dof(n_dofs, dof, *config, *charge, init.vol1)?;
+            let pto = HydraulicPto::along(direction, *config, *charge, init.vol1)?;
             let (s, r) = run_once(sim, &pto)?;
             Ok((s.gas_averages(), (s, pto, r)))
         },
