@@ -37,6 +37,10 @@ pub enum BemError {
         #[source]
         source: std::io::Error,
     },
+    /// A problem refused before allocating because it exceeds a resource limit (memory); the
+    /// message gives the estimate and the limit.
+    #[error("{0}")]
+    Resource(String),
     /// The linear system could not be solved (singular matrix, non-finite entries).
     #[error("solver failure: {0}")]
     Solver(String),

@@ -377,6 +377,8 @@ pub fn solve(
     // The deep-water tables of the Green function are built once per process (≈ 0.1 s).
     crate::green::deep::init_tables();
     let t_green = t_start.elapsed().as_secs_f64();
+    check_above_sea_bed(problem, opts.depth)?;
+    check_memory(problem, omega.len())?;
     let (geo, hyd) = build_geometry(problem)?;
     let dofs = dof_list(problem)?;
     let normals = generalised_normals(&geo, problem, &dofs);
@@ -424,6 +426,80 @@ pub fn solve(
         &opts,
         timing,
     )
+}
+
+/// Estimated peak bytes of the dense matrices of a solve with `order` symmetry blocks of
+/// `nb` wetted panels and `nl` lid points each, `concurrent` frequencies in flight at once:
+/// the real Rankine cache `2·order·(nb+nl)·nb` `f64`, and per frequency the complex influence
+/// matrices and their character blocks `4·order·(nb+nl)·nb` plus the factorised systems
+/// `2·order·nb²` `Complex64` (16 bytes). The estimate of the dominant arrays only; the
+/// geometry, right-hand sides and results add O(panels).
+pub fn memory_estimate(order: usize, nb: usize, nl: usize, concurrent: usize) -> u64 {
+    let (o, nb, nr, c) = (order as u64, nb as u64, (nb + nl) as u64, concurrent as u64);
+    let cache = 2u64
+        .saturating_mul(o)
+        .saturating_mul(nr)
+        .saturating_mul(nb)
+        .saturating_mul(8);
+    let per_freq = 4u64
+        .saturating_mul(o)
+        .saturating_mul(nr)
+        .saturating_mul(nb)
+        .saturating_add(2u64.saturating_mul(o).saturating_mul(nb).saturating_mul(nb))
+        .saturating_mul(16);
+    cache.saturating_add(per_freq.saturating_mul(c.max(1)))
+}
+
+/// In finite depth `h` every wetted vertex must lie above the sea bed, `z > −h` (a body
+/// through the bottom has no meaning for the Green function of MODEL.md §5).
+fn check_above_sea_bed(problem: &Problem, depth: Depth) -> Result<(), BemError> {
+    let Depth::Finite(h) = depth else {
+        return Ok(());
+    };
+    for body in &problem.bodies {
+        let z_min = body
+            .mesh
+            .vertices
+            .iter()
+            .map(|p| p.z)
+            .fold(f64::INFINITY, f64::min);
+        if z_min <= -h {
+            return Err(BemError::out_of_range(
+                "depth",
+                h,
+                &format!(
+                    "deeper than body '{}', which reaches z = {z_min} m (the sea bed is at z = −{h} m)",
+                    body.name
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Refuse a problem whose [`memory_estimate`] exceeds the memory limit
+/// ([`wec_waves::limits`]), before the geometry or any matrix is built (the stored meshes
+/// give the block sizes: `nb` wetted panels and `nl` lid panels per symmetry block).
+fn check_memory(problem: &Problem, n_omega: usize) -> Result<(), BemError> {
+    let order = problem.symmetry.order();
+    let nb: usize = problem.bodies.iter().map(|b| b.mesh.n_panels()).sum();
+    let nl: usize = problem
+        .bodies
+        .iter()
+        .map(|b| b.lid.as_ref().map_or(0, |l| l.n_panels()))
+        .sum();
+    let concurrent = n_omega.min(rayon::current_num_threads()).max(1);
+    let bytes = memory_estimate(order, nb, nl, concurrent);
+    wec_waves::limits::check_memory(
+        &format!(
+            "the BEM solve of {} wetted panels ({order} symmetry block(s) of {nb}, {nl} lid \
+             points each)",
+            order * nb
+        ),
+        bytes,
+        &format!("dense influence matrices, {concurrent} frequency solve(s) in parallel"),
+    )
+    .map_err(|e| BemError::Resource(e.to_string()))
 }
 
 /// Wall-clock times of a run [s].

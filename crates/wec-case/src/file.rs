@@ -240,7 +240,7 @@ pub fn parse_mode(s: &str) -> std::result::Result<Mode, CaseError> {
 
 /// Read and resolve a case file.
 pub fn load(path: &Path) -> Result<Case> {
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError::Input {
+    let text = wec_waves::files::read_text(path).map_err(|e| CaseError::Input {
         file: path.to_path_buf(),
         line: None,
         message: format!("cannot read the case file: {e}"),

@@ -1,7 +1,10 @@
 //! `wec`: wave energy converter modelling from the command line.
 //!
 //! Every subcommand accepts `--json` and then prints exactly one JSON object on stdout.
-//! Errors go to stderr with exit code 2.
+//! Errors go to stderr with exit code 2. Exit codes: 0 success; 2 an error (bad input, a
+//! refused job, a failed write, stdout on a full device); 141 (= 128 + SIGPIPE, what a shell
+//! reports for a program killed by a broken pipe) when stdout is a pipe whose reader has
+//! gone (`wec … | head -c 1`): nothing more is printed, no panic.
 
 use std::process::ExitCode;
 
@@ -22,6 +25,10 @@ struct Cli {
     /// Print exactly one JSON object on stdout instead of text.
     #[arg(long, global = true)]
     json: bool,
+    /// Refuse jobs whose estimated memory exceeds this many bytes (suffix K, M, G, T in powers
+    /// of 1024, e.g. `8G`). Default: env `WEC_MEMORY_LIMIT`, else 90 % of available memory.
+    #[arg(long, global = true, value_name = "BYTES")]
+    memory_limit: Option<String>,
     #[command(subcommand)]
     command: Command,
 }
@@ -59,6 +66,17 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    if let Some(s) = &cli.memory_limit {
+        match wec_waves::limits::parse_bytes(s) {
+            Some(b) => wec_waves::limits::set_memory_limit(b),
+            None => {
+                report_error(&format!(
+                    "--memory-limit = '{s}' is out of range: expected a byte count > 0 with an optional K, M, G or T suffix"
+                ));
+                return ExitCode::from(2);
+            }
+        }
+    }
     let result: anyhow::Result<Report> = match &cli.command {
         Command::Hydro(c) => cmd::hydro::run(c),
         Command::Freq(a) => cmd::freq::run(a),
@@ -70,13 +88,41 @@ fn main() -> ExitCode {
         Command::Plot(a) => cmd::plot::run(a),
     };
     match result {
-        Ok(report) => {
-            report.print(cli.json);
-            ExitCode::SUCCESS
-        }
+        Ok(report) => match report.print(cli.json) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
+            Err(e) => {
+                report_error(&format!("writing the result to stdout: {e}"));
+                ExitCode::from(2)
+            }
+        },
         Err(e) => {
-            eprintln!("error: {e:#}");
+            report_error(&chain_message(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// Print `error: msg` on stderr, ignoring a failure to do so.
+fn report_error(msg: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "error: {msg}");
+}
+
+/// The error and its causes joined by `: `, leaving out a cause whose text the message
+/// already contains (library errors often print their source too, which would otherwise
+/// repeat an OS error twice).
+fn chain_message(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if msg.contains(&c) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&c);
+    }
+    msg
 }

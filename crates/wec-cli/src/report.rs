@@ -28,23 +28,29 @@ impl Report {
         self.warnings.push(w.into());
     }
 
-    /// Print to stdout (JSON or text) and warnings to stderr.
-    pub fn print(mut self, json: bool) {
+    /// Print to stdout (JSON or text, one write, flushed) and warnings to stderr. A failure
+    /// writing stdout (closed pipe, full device) is returned, not a panic; stderr failures
+    /// are ignored (there is nowhere left to report them).
+    pub fn print(mut self, json: bool) -> std::io::Result<()> {
+        use std::io::Write;
         for w in &self.warnings {
-            eprintln!("warning: {w}");
+            let _ = writeln!(std::io::stderr(), "warning: {w}");
         }
-        if json {
+        let mut out = if json {
             if !self.warnings.is_empty() {
                 if let Value::Object(m) = &mut self.json {
                     m.insert("warnings".into(), Value::from(self.warnings.clone()));
                 }
             }
-            println!("{}", self.json);
+            self.json.to_string()
         } else {
-            print!("{}", self.text);
-            if !self.text.ends_with('\n') {
-                println!();
-            }
+            std::mem::take(&mut self.text)
+        };
+        if !out.ends_with('\n') {
+            out.push('\n');
         }
+        let mut stdout = std::io::stdout().lock();
+        stdout.write_all(out.as_bytes())?;
+        stdout.flush()
     }
 }

@@ -27,26 +27,12 @@ pub fn positive_list(flag: &str, s: &str) -> Result<Vec<f64>> {
         .collect()
 }
 
-/// Write `bytes` to `path` atomically: a temporary file in the same directory, then a rename,
-/// so that an interrupted or failed run never leaves a half-written output.
+/// Write `bytes` to `path` by the output-file policy of [`wec_waves::files`]: a regular file
+/// is replaced atomically (temporary file in the same directory, then rename, keeping mode and
+/// owner), so a failed run never leaves a half-written output; a device or FIFO is written in
+/// place, never replaced; a symbolic link is followed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .with_context(|| format!("--out {}: not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("writing {}", path.display())
-    })
+    wec_waves::files::write_file(path, bytes).with_context(|| format!("writing {}", path.display()))
 }
 
 /// A staging directory inside `dir` that is removed on drop unless committed; used to write a
@@ -77,13 +63,17 @@ impl Staging {
         &self.dir
     }
 
-    /// Move every staged file into the target directory.
+    /// Write every staged file into the target directory by the output-file policy of
+    /// [`wec_waves::files`] (an existing symlink, device or hard link there is respected).
     pub fn commit(mut self) -> Result<()> {
-        for entry in std::fs::read_dir(&self.dir)? {
-            let entry = entry?;
-            std::fs::rename(entry.path(), self.target.join(entry.file_name()))?;
+        let mut entries: Vec<_> = std::fs::read_dir(&self.dir)?.collect::<Result<_, _>>()?;
+        entries.sort_by_key(|e| e.file_name());
+        for entry in entries {
+            let target = self.target.join(entry.file_name());
+            let bytes = std::fs::read(entry.path())?;
+            write_atomic(&target, &bytes)?;
         }
-        std::fs::remove_dir(&self.dir)?;
+        std::fs::remove_dir_all(&self.dir)?;
         self.done = true;
         Ok(())
     }

@@ -25,13 +25,10 @@
 //!
 //! Matrices are row-major nested arrays (`m[i][j]` = row `i`, column `j`). Numbers are
 //! written in shortest round-trip form, so a write–read cycle is exact. Non-finite values
-//! cannot be written (JSON has none). Writes are atomic (temporary file in the same
-//! directory, then rename): a reader never sees a half-written file.
+//! cannot be written (JSON has none). Writes follow [`wec_waves::files`]: a regular file is
+//! replaced atomically, so a reader never sees a half-written file.
 
-use std::fs;
-use std::io::Write;
 use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -503,45 +500,16 @@ fn render(f: &FileV1) -> Result<String, HydroError> {
     Ok(out)
 }
 
-/// Write `data` to `path` as HydroData JSON version 1 (module doc), atomically: the text
-/// goes to a temporary file in the same directory, is flushed to disk, and is renamed over
-/// `path`; on any error the temporary file is removed and `path` is untouched.
+/// Write `data` to `path` as HydroData JSON version 1 (module doc) by the output-file policy
+/// of [`wec_waves::files`]: a regular file is replaced atomically (temporary file in the same
+/// directory, flushed, renamed; on error `path` is untouched), a device or FIFO is written in
+/// place, a symbolic link is followed.
 pub fn write_hydro_json(data: &HydroData, path: &Path) -> Result<(), HydroError> {
-    let file = path.display().to_string();
     let text = render(&to_file(data)?)?;
-    let io_err = |source| HydroError::Io {
-        file: file.clone(),
+    wec_waves::files::write_file(path, text.as_bytes()).map_err(|source| HydroError::Io {
+        file: path.display().to_string(),
         source,
-    };
-    let name = path.file_name().ok_or_else(|| {
-        io_err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "the path has no file name",
-        ))
-    })?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}-{}",
-        name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| {
-        let mut f = fs::File::create_new(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        drop(f);
-        fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(io_err(e));
-    }
-    Ok(())
+    })
 }
 
 /// Write `bytes` to `path` atomically, as [`write_hydro_json`] does: a temporary file in the
@@ -603,7 +571,7 @@ fn line_of_key(text: &str, key: &str) -> usize {
 /// [`HydroError::Io`].
 pub fn read_hydro_json(path: &Path) -> Result<HydroData, HydroError> {
     let file = path.display().to_string();
-    let text = fs::read_to_string(path).map_err(|source| HydroError::Io {
+    let text = wec_waves::files::read_text(path).map_err(|source| HydroError::Io {
         file: file.clone(),
         source,
     })?;
@@ -615,7 +583,7 @@ pub fn read_hydro_json(path: &Path) -> Result<HydroData, HydroError> {
     let value: Value = serde_json::from_str(&text).map_err(|e| parse(e.line(), e.to_string()))?;
     check_header(&value).map_err(|e| parse(0, strip(e)))?;
     let f: FileV1 = serde_json::from_str(&text).map_err(|e| parse(e.line(), e.to_string()))?;
-    from_file(f).map_err(|e| {
+    let data = from_file(f).map_err(|e| {
         let msg = strip(e);
         // Point at the key named first in the message, if any.
         let key = msg
@@ -623,7 +591,11 @@ pub fn read_hydro_json(path: &Path) -> Result<HydroData, HydroError> {
             .find(|w| text.contains(&format!("\"{w}\"")) && w.len() > 2)
             .unwrap_or("");
         parse(line_of_key(&text, key), msg)
-    })
+    })?;
+    // Physical sanity where the data enter (crate::validate; the mass is checked where the
+    // model's mass is final).
+    crate::validate::check_data(&data).map_err(|e| parse(0, strip(e)))?;
+    Ok(data)
 }
 
 /// The message of an error without the enum's prefix.

@@ -14,6 +14,7 @@ pub mod hemisphere;
 pub mod import;
 pub mod io;
 pub mod model;
+pub mod validate;
 pub mod wamit;
 
 pub use data::HydroData;

@@ -274,7 +274,7 @@ fn file_name(path: &Path) -> String {
 }
 
 fn read_text(path: &Path) -> Result<String, HydroError> {
-    std::fs::read_to_string(path).map_err(|source| HydroError::Io {
+    wec_waves::files::read_text(path).map_err(|source| HydroError::Io {
         file: file_name(path),
         source,
     })
@@ -356,6 +356,108 @@ fn data_lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
     })
 }
 
+/// A WAMIT numeric file ends with a newline: one that does not was cut, and its last number
+/// may be cut mid-token (`-3.88858` for `-3.888588E-08`) and still parse.
+fn check_not_truncated(path: &Path, text: &str) -> Result<(), HydroError> {
+    if !text.is_empty() && !text.ends_with('\n') {
+        return Err(parse_error(
+            path,
+            text.lines().count(),
+            "the file ends in the middle of a line (truncated?): its last number may be cut",
+        ));
+    }
+    Ok(())
+}
+
+/// Completeness of a table of rows `(line, group, member)`: each member at most once per
+/// group, and every group with the same members as the first (a dropped or duplicated row
+/// is an error naming the line). `complete`, when given, is the member set every group must
+/// have (the `.hst`: every mode pair).
+fn check_table<G: Ord + Copy, M: Ord + Copy>(
+    path: &Path,
+    rows: &[(usize, G, M)],
+    group_name: impl Fn(G) -> String,
+    member_name: impl Fn(M) -> String,
+    complete: Option<Vec<M>>,
+) -> Result<(), HydroError> {
+    use std::collections::BTreeMap;
+    let mut groups: BTreeMap<G, BTreeMap<M, usize>> = BTreeMap::new();
+    let mut order: Vec<(G, usize)> = Vec::new();
+    for &(line, g, m) in rows {
+        let members = groups.entry(g).or_insert_with(|| {
+            order.push((g, line));
+            BTreeMap::new()
+        });
+        if let Some(first) = members.insert(m, line) {
+            return Err(parse_error(
+                path,
+                line,
+                format!(
+                    "duplicated row: {} at {} again (first on line {first})",
+                    member_name(m),
+                    group_name(g)
+                ),
+            ));
+        }
+    }
+    let reference: Vec<M> = match complete {
+        Some(c) => c,
+        None => match order.first() {
+            Some((g, _)) => groups[g].keys().copied().collect(),
+            None => return Ok(()),
+        },
+    };
+    for (g, first_line) in &order {
+        let members = &groups[g];
+        if let Some(m) = reference.iter().find(|m| !members.contains_key(m)) {
+            return Err(parse_error(
+                path,
+                *first_line,
+                format!(
+                    "{} has no row for {} (a dropped row? the table has {} rows per group)",
+                    group_name(*g),
+                    member_name(*m),
+                    reference.len()
+                ),
+            ));
+        }
+        if members.len() != reference.len() {
+            let (m, line) = members
+                .iter()
+                .find(|(m, _)| !reference.contains(m))
+                .map(|(m, l)| (*m, *l))
+                .expect("an extra member");
+            return Err(parse_error(
+                path,
+                line,
+                format!(
+                    "{} at {} is a row other groups do not have",
+                    member_name(m),
+                    group_name(*g)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Group key of a frequency: (0 zero, 1 infinite, 2 finite; ω's bits).
+fn frequency_key(f: Frequency) -> (u8, u64) {
+    match f {
+        Frequency::Zero => (0, 0),
+        Frequency::Infinite => (1, 0),
+        Frequency::Finite(w) => (2, w.to_bits()),
+    }
+}
+
+fn frequency_name(k: (u8, u64)) -> String {
+    match k.0 {
+        0 => "zero frequency (PER = -1)".into(),
+        1 => "infinite frequency (PER = 0)".into(),
+        _ => format!("omega = {} rad/s", f64::from_bits(k.1)),
+    }
+}
+
 /// Find the position of `omega` in a sorted list of frequencies, or insert it.
 fn frequency_slot(list: &mut Vec<f64>, omega: f64) -> usize {
     let tol = 1e-9 * omega.abs().max(1e-12);
@@ -432,8 +534,22 @@ pub fn read_radiation(
                 ))
             }
             (_, 4) => None,
-            // WAMIT writes no damping at zero/infinite frequency; accept a (zero) fifth column.
-            (_, 5) => None,
+            // WAMIT writes no damping at zero/infinite frequency; accept a zero fifth column
+            // (a non-zero one is a finite-frequency row whose period was damaged to 0 or -1).
+            (_, 5) => {
+                let b = real(path, line, t[4], "Bbar")?;
+                if b != 0.0 {
+                    return Err(parse_error(
+                        path,
+                        line,
+                        format!(
+                            "PER = {per} (zero or infinite frequency) with a non-zero damping \
+                             Bbar = {b}: a damaged period?"
+                        ),
+                    ));
+                }
+                None
+            }
             (_, n) => {
                 return Err(parse_error(
                     path,
@@ -461,10 +577,32 @@ pub fn read_radiation(
     if rows.is_empty() {
         return Err(parse_error(path, 0, "no data rows"));
     }
+    check_not_truncated(path, &text)?;
+    let table: Vec<(usize, (u8, u64), (usize, usize))> = rows
+        .iter()
+        .map(|r| (r.line, frequency_key(r.freq), (r.i, r.j)))
+        .collect();
+    check_table(
+        path,
+        &table,
+        frequency_name,
+        |(i, j)| format!("I = {}, J = {}", i + 1, j + 1),
+        None,
+    )?;
     let n = n_modes.unwrap_or_else(|| {
         let max = rows.iter().map(|r| r.i.max(r.j) + 1).max().unwrap_or(6);
         max.div_ceil(6) * 6
     });
+    // A mode number read from the file sizes n × n matrices per frequency: estimate them
+    // (at most one frequency per row) before allocating.
+    let n_freq = rows.len() as u64 + 2;
+    let nn = (n as u64).saturating_mul(n as u64);
+    wec_waves::limits::check_memory(
+        &format!("{}: {n} modes", path.display()),
+        nn.saturating_mul(n_freq).saturating_mul(16),
+        "two n × n tables per frequency, 8 bytes per number",
+    )
+    .map_err(|e| parse_error(path, 0, e.to_string()))?;
     let (rho, l) = (scales.density, scales.length_scale);
     let mut omega: Vec<f64> = Vec::new();
     let mut a_tab: Vec<DMatrix<f64>> = Vec::new();
@@ -522,6 +660,7 @@ pub fn read_excitation(
     // values[heading][freq][mode]
     let mut values: Vec<Vec<DVector<Complex64>>> = Vec::new();
     let (rho, g, l) = (scales.density, scales.gravity, scales.length_scale);
+    let mut table: Vec<(usize, (u64, u64), usize)> = Vec::new();
     for (line, t) in data_lines(&text) {
         if t.len() != 7 {
             return Err(parse_error(
@@ -566,6 +705,7 @@ pub fn read_excitation(
                 headings_deg.len() - 1
             }
         };
+        table.push((line, (w.to_bits(), beta.to_bits()), i));
         let k = frequency_slot(&mut omega, w);
         for v in values.iter_mut() {
             v.resize(omega.len(), DVector::zeros(n_modes));
@@ -575,6 +715,20 @@ pub fn read_excitation(
     if omega.is_empty() {
         return Err(parse_error(path, 0, "no finite-frequency rows"));
     }
+    check_not_truncated(path, &text)?;
+    check_table(
+        path,
+        &table,
+        |(w, b)| {
+            format!(
+                "omega = {} rad/s, heading {} deg",
+                f64::from_bits(w),
+                f64::from_bits(b)
+            )
+        },
+        |i| format!("mode I = {}", i + 1),
+        None,
+    )?;
     let perm = sort_permutation(&omega);
     Ok(Excitation {
         omega: perm.iter().map(|&k| omega[k]).collect(),
@@ -596,6 +750,7 @@ fn read_pair_matrix(
 ) -> Result<DMatrix<f64>, HydroError> {
     let mut m = DMatrix::zeros(n_modes, n_modes);
     let mut any = false;
+    let mut table: Vec<(usize, (), (usize, usize))> = Vec::new();
     for (line, t) in data_lines(text) {
         if t.len() != 3 {
             return Err(parse_error(
@@ -608,11 +763,24 @@ fn read_pair_matrix(
         let j = mode_index(path, line, t[1], "mode J", Some(n_modes))?;
         let v = real(path, line, t[2], "value")?;
         m[(i, j)] = v * scale(i, j);
+        table.push((line, (), (i, j)));
         any = true;
     }
     if !any {
         return Err(parse_error(path, 0, "no data rows"));
     }
+    check_not_truncated(path, text)?;
+    // WAMIT writes every pair of the run's 6N modes.
+    let all: Vec<(usize, usize)> = (0..n_modes)
+        .flat_map(|i| (0..n_modes).map(move |j| (i, j)))
+        .collect();
+    check_table(
+        path,
+        &table,
+        |()| format!("the {n_modes} x {n_modes} matrix"),
+        |(i, j)| format!("I = {}, J = {}", i + 1, j + 1),
+        Some(all),
+    )?;
     Ok(m)
 }
 
@@ -1044,7 +1212,7 @@ pub fn read_wamit_with(prefix: &Path, opts: &WamitOptions) -> Result<HydroData, 
         gravity,
         scales.length_scale
     );
-    HydroData {
+    let data = HydroData {
         bodies,
         dofs,
         omega: rad.omega,
@@ -1065,7 +1233,33 @@ pub fn read_wamit_with(prefix: &Path, opts: &WamitOptions) -> Result<HydroData, 
         depth: scales.depth,
         source,
     }
-    .validated()
+    .validated()?;
+    // Every body the .out lists must have coefficients in the .1.
+    for b in 0..n / 6 {
+        let block_zero = data
+            .added_mass
+            .iter()
+            .chain(&data.radiation_damping)
+            .all(|m| {
+                (6 * b..6 * b + 6).all(|i| (0..n).all(|j| m[(i, j)] == 0.0 && m[(j, i)] == 0.0))
+            });
+        if block_zero {
+            return Err(HydroError::Invalid(format!(
+                "{}: no added mass or damping for body {} (modes {}–{}), although {} bodies \
+                 are expected: wrong body count?",
+                p1.display(),
+                b + 1,
+                6 * b + 1,
+                6 * b + 6,
+                n / 6
+            )));
+        }
+    }
+    crate::validate::check_data(&data).map_err(|e| match e {
+        HydroError::Invalid(m) => HydroError::Invalid(format!("WAMIT {}: {m}", prefix.display())),
+        other => other,
+    })?;
+    Ok(data)
 }
 
 #[cfg(test)]

@@ -73,6 +73,10 @@ pub enum TimeError {
         #[source]
         source: std::io::Error,
     },
+    /// A run refused before allocating because it exceeds a resource limit (memory); the
+    /// message gives the estimate and the limit.
+    #[error("{0}")]
+    Resource(String),
 }
 
 impl TimeError {

@@ -125,21 +125,47 @@ impl TimeSeries {
         Ok(())
     }
 
-    /// Write the CSV to `path`.
+    /// Write the CSV to `path` by the output-file policy of [`wec_waves::files`] (a regular
+    /// file is replaced atomically; devices and FIFOs are written in place).
     pub fn write_csv_file(&self, path: &std::path::Path) -> Result<(), TimeError> {
-        let f = std::fs::File::create(path).map_err(|e| TimeError::Io {
+        let mut buf = Vec::new();
+        self.write_csv(&mut buf)?;
+        wec_waves::files::write_file(path, &buf).map_err(|e| TimeError::Io {
             file: path.display().to_string(),
             source: e,
-        })?;
-        self.write_csv(std::io::BufWriter::new(f))
-            .map_err(|e| match e {
-                TimeError::Io { source, .. } => TimeError::Io {
-                    file: path.display().to_string(),
-                    source,
-                },
-                other => other,
-            })
+        })
     }
+}
+
+/// Estimated bytes of the arrays of a run of `steps` steps of an `n_dofs` model recording
+/// every `record_every`-th step: the precomputed excitation at whole and half steps
+/// (`2·(steps + 1)·n` `f64`) and the recorded [`TimeSeries`] (`steps/record_every + 2`
+/// samples of `4 + 6·n` columns; PTO state and output columns, unknown before the run, add a
+/// few more). The dominant arrays only, so a refusal is never a false alarm.
+pub fn run_memory_estimate(steps: usize, n_dofs: usize, record_every: usize) -> u64 {
+    let (s, n) = (steps as u64, n_dofs as u64);
+    let excitation = 2u64.saturating_mul(s.saturating_add(1)).saturating_mul(n);
+    let samples = s / record_every.max(1) as u64 + 2;
+    let recorded = samples.saturating_mul(4 + 6 * n);
+    excitation.saturating_add(recorded).saturating_mul(8)
+}
+
+/// Refuse a run whose [`run_memory_estimate`] exceeds the memory limit
+/// ([`wec_waves::limits`]), before anything is allocated for it.
+pub(crate) fn check_run_memory(
+    steps: usize,
+    n_dofs: usize,
+    record_every: usize,
+) -> Result<(), TimeError> {
+    wec_waves::limits::check_memory(
+        &format!(
+            "a time-domain run of {steps} steps ({n_dofs} DOF(s), recording every {record_every})"
+        ),
+        run_memory_estimate(steps, n_dofs, record_every),
+        "excitation and recorded series, 8 bytes per number; a larger time step or record \
+         interval, or a shorter duration, needs less",
+    )
+    .map_err(|e| TimeError::Resource(e.to_string()))
 }
 
 /// Summary statistics of a run over the averaging window `[averaging_start, averaging_end]`.

@@ -342,6 +342,7 @@ impl Simulation {
             ));
         }
         let steps = steps_f.round().max(1.0) as usize;
+        crate::output::check_run_memory(steps, n, config.record_every)?;
         if (steps as f64 * dt - duration).abs() > 1e-9 * duration {
             warnings.push(Warning::new(
                 WarningKind::DurationRounded,

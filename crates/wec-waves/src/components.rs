@@ -220,9 +220,7 @@ impl Discretisation {
     pub fn new(omega_start: f64, delta_omega: f64, count: usize) -> Result<Self, WavesError> {
         require_positive("omega_start", omega_start, "rad/s")?;
         require_positive("delta_omega", delta_omega, "rad/s")?;
-        if count == 0 {
-            return Err(WavesError::invalid("count", 0.0, ">= 1"));
-        }
+        check_count(count)?;
         if omega_start < 0.5 * delta_omega {
             return Err(WavesError::invalid(
                 "omega_start",
@@ -255,15 +253,20 @@ impl Discretisation {
                 format!("finite and > omega_min = {omega_min} rad/s"),
             ));
         }
-        if count == 0 {
-            return Err(WavesError::invalid("count", 0.0, ">= 1"));
-        }
+        check_count(count)?;
         let d = (omega_max - omega_min) / count as f64;
         Ok(Self {
             omega_start: omega_min + 0.5 * d,
             delta_omega: d,
             count,
         })
+    }
+
+    /// Bytes a realisation of `count` components takes: five `f64` arrays (ω, amplitude,
+    /// phase, Δω and the generated phases), the estimate [`crate::limits::check_memory`]
+    /// compares with the memory limit.
+    pub fn memory_estimate(count: usize) -> u64 {
+        crate::limits::bytes_for(count as u64, 5 * 8)
     }
 
     /// Component frequencies `ω_i = omega_start + i·delta_omega` [rad/s].
@@ -288,6 +291,18 @@ impl Discretisation {
     pub fn nominal_repeat_period(&self) -> f64 {
         std::f64::consts::TAU / self.delta_omega
     }
+}
+
+/// `count ≥ 1` and its arrays within the memory limit.
+fn check_count(count: usize) -> Result<(), WavesError> {
+    if count == 0 {
+        return Err(WavesError::invalid("count", 0.0, ">= 1"));
+    }
+    crate::limits::check_memory(
+        &format!("{count} wave components"),
+        Discretisation::memory_estimate(count),
+        "5 arrays of 8-byte numbers per component",
+    )
 }
 
 /// Discretises `spectrum` on `d` with amplitudes `A_i = √(2 S(ω_i) Δω)` (3.60) and phases

@@ -32,6 +32,10 @@ pub enum WavesError {
         /// What is wrong with that line.
         message: String,
     },
+    /// A job refused up front because it would exceed a resource limit (memory, size); the
+    /// message gives the estimate and the limit.
+    #[error("{0}")]
+    Resource(String),
     /// Reading a file or stream failed.
     #[error("I/O error reading {what}: {source}")]
     Io {

@@ -11,7 +11,8 @@
 //! [`kinematics`] (particle velocity below the surface), [`rng`] (xoshiro256** seeded by
 //! SplitMix64), [`quadrature`] (adaptive Gauss–Kronrod used for the moments), [`sea`] (the one
 //! sea-state specification of the workspace), [`range`] (the one range check shared by all
-//! crates) and [`error`].
+//! crates), [`files`] (bounded input reading, safe output writing), [`limits`] (the memory
+//! budget) and [`error`].
 
 #![warn(missing_docs)]
 
@@ -19,7 +20,9 @@ pub mod components;
 pub mod dispersion;
 pub mod elevation;
 pub mod error;
+pub mod files;
 pub mod kinematics;
+pub mod limits;
 pub mod quadrature;
 pub mod range;
 pub mod rng;

@@ -463,14 +463,14 @@ impl Tabulated {
         Self::new(omega, density)
     }
 
-    /// Reads [`Tabulated::from_csv_reader`] from a file.
+    /// Reads [`Tabulated::from_csv_reader`] from a file (bounded by [`crate::files::read_text`]).
     pub fn from_csv_path(path: impl AsRef<Path>) -> Result<Self, WavesError> {
         let path = path.as_ref();
-        let file = std::fs::File::open(path).map_err(|e| WavesError::Io {
+        let text = crate::files::read_text(path).map_err(|e| WavesError::Io {
             what: path.display().to_string(),
             source: e,
         })?;
-        Self::from_csv_reader(file)
+        Self::from_csv_reader(text.as_bytes())
     }
 
     /// Node frequencies [rad/s].

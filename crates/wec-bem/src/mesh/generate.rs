@@ -28,6 +28,26 @@ pub struct ProfileBuilder {
     nodes: Vec<[f64; 2]>,
 }
 
+/// The most panels a generator builds: 10⁶, far beyond what the dense BEM solver can take
+/// on any workstation (its own memory guard, [`crate::solver::memory_estimate`], decides
+/// below that); a larger request (e.g. a draught of 1e308 m at a fixed panel size) is an
+/// error naming the count instead of an allocation failure.
+pub const MAX_GENERATED_PANELS: usize = 1_000_000;
+
+/// Refuse more than [`MAX_GENERATED_PANELS`] panels (`count` as a float so that products of
+/// absurd counts cannot overflow).
+fn check_generated(what: &str, count: f64) -> Result<(), BemError> {
+    if count <= MAX_GENERATED_PANELS as f64 {
+        Ok(())
+    } else {
+        Err(BemError::out_of_range(
+            &format!("number of panels of the {what}"),
+            format!("{count:.3e}"),
+            &format!("at most {MAX_GENERATED_PANELS} (use a coarser --panels or a smaller body)"),
+        ))
+    }
+}
+
 impl ProfileBuilder {
     /// Start at `(r, z)` [m].
     pub fn start(r: f64, z: f64) -> Self {
@@ -36,10 +56,12 @@ impl ProfileBuilder {
         }
     }
 
-    /// A straight segment to `(r, z)` cut into `n ≥ 1` equal pieces.
+    /// A straight segment to `(r, z)` cut into `n ≥ 1` equal pieces (`n` is clamped to
+    /// [`MAX_GENERATED_PANELS`]` + 1`, which [`Axisymmetric::new`] then refuses, so an absurd
+    /// count cannot exhaust memory here).
     pub fn line_to(mut self, r: f64, z: f64, n: usize) -> Self {
         let [r0, z0] = *self.nodes.last().expect("profile has a start");
-        let n = n.max(1);
+        let n = n.clamp(1, MAX_GENERATED_PANELS + 1);
         for k in 1..=n {
             let t = k as f64 / n as f64;
             self.nodes.push([r0 + t * (r - r0), z0 + t * (z - z0)]);
@@ -60,6 +82,10 @@ impl Axisymmetric {
     /// consecutive equal nodes.
     pub fn new(profile: Vec<[f64; 2]>, n_theta: usize) -> Result<Self, BemError> {
         require_count("n_theta (panels around)", n_theta, 3)?;
+        check_generated(
+            "body of revolution",
+            profile.len().saturating_sub(1) as f64 * n_theta as f64,
+        )?;
         if profile.len() < 2 {
             return Err(BemError::Mesh(
                 "an axisymmetric profile needs at least 2 nodes".into(),
@@ -173,6 +199,7 @@ impl Axisymmetric {
     /// when the level does not cut the profile.
     pub fn lid(&self, z: f64, n_r: usize, symmetry: Symmetry) -> Result<SymmetricMesh, BemError> {
         require_count("lid radial panels", n_r, 1)?;
+        check_generated("lid", n_r as f64 * self.n_theta as f64)?;
         if !(z <= 0.0 && z.is_finite()) {
             return Err(BemError::out_of_range(
                 "lid depth z",
@@ -249,6 +276,7 @@ pub fn hemisphere_graded(
 ) -> Result<Axisymmetric, BemError> {
     require_positive("radius", a)?;
     require_count("n_phi (panels from waterline to bottom)", n_phi, 1)?;
+    check_generated("hemisphere", n_phi as f64 * n_theta as f64)?;
     if !(0.0..1.0).contains(&grading) {
         return Err(BemError::out_of_range("grading", grading, "0 ≤ γ < 1"));
     }
@@ -455,6 +483,8 @@ pub fn rectangular_box(
     require_count("nx", nx, 1)?;
     require_count("ny", ny, 1)?;
     require_count("nz", nz, 1)?;
+    let (fx, fy, fz) = (nx as f64, ny as f64, nz as f64);
+    check_generated("box", 2.0 * (fy * fz + fx * fz) + fx * fy)?;
     let (hx, hy) = (0.5 * lx, 0.5 * ly);
     let x = |i: usize| -hx + lx * i as f64 / nx as f64;
     let y = |j: usize| -hy + ly * j as f64 / ny as f64;

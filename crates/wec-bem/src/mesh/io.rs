@@ -3,7 +3,7 @@
 //! Readers return a [`SymmetricMesh`]: GDF's `ISX/ISY` flags and NEMOH's symmetry flag say
 //! that the file holds a half or a quarter of the body. Errors name the file and the line.
 
-use std::io::{Cursor, Write};
+use std::io::Cursor;
 use std::path::Path;
 
 use crate::error::BemError;
@@ -13,19 +13,24 @@ use crate::symmetry::{SymmetricMesh, Symmetry};
 /// Read a mesh file, choosing the format by extension: `.stl`, `.gdf`, `.dat` / `.nemoh`.
 pub fn read_mesh(path: &Path) -> Result<SymmetricMesh, BemError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| BemError::Io {
+    let io = |source| BemError::Io {
         file: name.clone(),
         source,
-    })?;
+    };
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase())
         .unwrap_or_default();
+    // Bounded reads (wec_waves::files): a text format refuses binary data at once.
+    let read_text = || wec_waves::files::read_text(path).map_err(io);
     match ext.as_str() {
-        "stl" => read_stl_bytes(&bytes, &name).map(SymmetricMesh::plain),
-        "gdf" => read_gdf_str(&text(&bytes, &name)?, &name),
-        "dat" | "nemoh" => read_nemoh_str(&text(&bytes, &name)?, &name),
+        "stl" => {
+            let bytes = wec_waves::files::read_bytes(path).map_err(io)?;
+            read_stl_bytes(&bytes, &name).map(SymmetricMesh::plain)
+        }
+        "gdf" => read_gdf_str(&read_text()?, &name),
+        "dat" | "nemoh" => read_nemoh_str(&read_text()?, &name),
         _ => Err(BemError::Parse {
             file: name,
             line: 0,
@@ -36,17 +41,37 @@ pub fn read_mesh(path: &Path) -> Result<SymmetricMesh, BemError> {
     }
 }
 
-fn text(bytes: &[u8], name: &str) -> Result<String, BemError> {
-    String::from_utf8(bytes.to_vec()).map_err(|_| BemError::Parse {
-        file: name.to_string(),
-        line: 0,
-        message: "not a text file (invalid UTF-8)".into(),
-    })
-}
-
 /// Parse STL (ASCII or binary) from memory; `name` is used in errors. Vertices are shared by
 /// exact equality; STL normals are ignored (the vertex order defines the normal).
 pub fn read_stl_bytes(bytes: &[u8], name: &str) -> Result<Mesh, BemError> {
+    // A binary STL states its triangle count in bytes 80..84 and is then exactly
+    // 84 + 50·count bytes long; check that before the parser allocates for the count.
+    // (stl_io takes a file whose first line starts with "solid " as ASCII, any other as binary.)
+    let ascii = bytes.starts_with(b"solid ");
+    if !ascii {
+        if bytes.len() < 84 {
+            return Err(BemError::Parse {
+                file: name.to_string(),
+                line: 0,
+                message: format!(
+                    "not a readable STL file: {} bytes, shorter than a binary STL header (84)",
+                    bytes.len()
+                ),
+            });
+        }
+        let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
+        let expected = 84 + 50 * count;
+        if expected != bytes.len() as u64 {
+            return Err(BemError::Parse {
+                file: name.to_string(),
+                line: 0,
+                message: format!(
+                    "binary STL header says {count} triangles ({expected} bytes), the file has {} bytes",
+                    bytes.len()
+                ),
+            });
+        }
+    }
     let mut cur = Cursor::new(bytes);
     let stl = stl_io::read_stl(&mut cur).map_err(|e| BemError::Parse {
         file: name.to_string(),
@@ -58,6 +83,16 @@ pub fn read_stl_bytes(bytes: &[u8], name: &str) -> Result<Mesh, BemError> {
         .iter()
         .map(|v| Point::new(v.0[0] as f64, v.0[1] as f64, v.0[2] as f64))
         .collect();
+    if let Some(k) = vertices
+        .iter()
+        .position(|p| !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()))
+    {
+        return Err(BemError::Parse {
+            file: name.to_string(),
+            line: 0,
+            message: format!("vertex {} has a non-finite coordinate", k + 1),
+        });
+    }
     let faces: Vec<Face> = stl
         .faces
         .iter()
@@ -112,18 +147,44 @@ pub fn read_gdf_str(s: &str, name: &str) -> Result<SymmetricMesh, BemError> {
     let _grav: f64 = parse_num(toks.next(), name, "GRAV (a number)")?;
     let isx: i64 = parse_num(toks.next(), name, "ISX (0 or 1)")?;
     let isy: i64 = parse_num(toks.next(), name, "ISY (0 or 1)")?;
-    let npan: usize = parse_num(toks.next(), name, "NPAN (number of panels)")?;
+    let npan_tok = toks.next();
+    let npan: usize = parse_num(npan_tok, name, "NPAN (number of panels)")?;
+    // Each panel is 12 numbers of at least 2 bytes ("0 "): cap the count by the file size
+    // before allocating anything for it.
+    let room = s.len() / 24;
+    if npan > room {
+        return Err(BemError::Parse {
+            file: name.to_string(),
+            line: npan_tok.map_or(0, |t| t.0),
+            message: format!(
+                "NPAN = {npan} panels, but the file ({} bytes) has room for at most {room}",
+                s.len()
+            ),
+        });
+    }
     let mut polys = Vec::with_capacity(npan);
     for k in 0..npan {
         let mut pts = Vec::with_capacity(4);
         for _ in 0..4 {
-            let mut c = [0.0; 3];
+            let mut c = [0.0f64; 3];
             for x in &mut c {
+                let tok = toks.next();
                 *x = parse_num(
-                    toks.next(),
+                    tok,
                     name,
                     &format!("a vertex coordinate of panel {}", k + 1),
                 )?;
+                if !x.is_finite() {
+                    return Err(BemError::Parse {
+                        file: name.to_string(),
+                        line: tok.map_or(0, |t| t.0),
+                        message: format!(
+                            "vertex coordinate '{}' of panel {} is not a finite number",
+                            tok.map_or("", |t| t.1),
+                            k + 1
+                        ),
+                    });
+                }
             }
             pts.push(Point::new(c[0], c[1], c[2]));
         }
@@ -180,12 +241,16 @@ pub fn read_nemoh_str(s: &str, name: &str) -> Result<SymmetricMesh, BemError> {
             }
             let mut c = [0.0; 3];
             for k in 0..3 {
-                c[k] = w[k + 1].parse().map_err(|_| {
-                    err(
-                        i + 1,
-                        format!("expected a coordinate, found '{}'", w[k + 1]),
-                    )
-                })?;
+                c[k] = w[k + 1]
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        err(
+                            i + 1,
+                            format!("expected a finite coordinate, found '{}'", w[k + 1]),
+                        )
+                    })?;
             }
             ids.insert(id, vertices.len());
             vertices.push(Point::new(c[0], c[1], c[2]));
@@ -230,14 +295,13 @@ pub fn read_nemoh_str(s: &str, name: &str) -> Result<SymmetricMesh, BemError> {
 }
 
 /// Write a mesh as a WAMIT `.gdf` file (the whole mesh, `ISX = ISY = 0`; triangles repeat
-/// their last vertex).
+/// their last vertex), by the output-file policy of [`wec_waves::files`].
 pub fn write_gdf(path: &Path, mesh: &Mesh, title: &str) -> Result<(), BemError> {
     let name = path.display().to_string();
     let io = |source| BemError::Io {
         file: name.clone(),
         source,
     };
-    let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
     let mut s = String::new();
     s.push_str(&format!("{title}\n1.0 9.81\n0 0\n{}\n", mesh.n_panels()));
     for face in &mesh.faces {
@@ -247,11 +311,11 @@ pub fn write_gdf(path: &Path, mesh: &Mesh, title: &str) -> Result<(), BemError> 
             s.push_str(&format!("{:.12e} {:.12e} {:.12e}\n", p.x, p.y, p.z));
         }
     }
-    f.write_all(s.as_bytes()).map_err(io)?;
-    f.flush().map_err(io)
+    wec_waves::files::write_file(path, s.as_bytes()).map_err(io)
 }
 
-/// Write a mesh as an ASCII STL file (quadrilaterals split into two triangles).
+/// Write a mesh as an ASCII STL file (quadrilaterals split into two triangles), by the
+/// output-file policy of [`wec_waves::files`].
 pub fn write_stl_ascii(path: &Path, mesh: &Mesh) -> Result<(), BemError> {
     let name = path.display().to_string();
     let io = |source| BemError::Io {
@@ -278,7 +342,7 @@ pub fn write_stl_ascii(path: &Path, mesh: &Mesh) -> Result<(), BemError> {
         }
     }
     s.push_str("endsolid wec\n");
-    std::fs::write(path, s).map_err(io)
+    wec_waves::files::write_file(path, s.as_bytes()).map_err(io)
 }
 
 #[cfg(test)]
@@ -324,9 +388,18 @@ mod tests {
         let e = read_gdf_str("title\n1 9.81\n0 0\n1\n0 0 0\n1 0 x\n", "b.gdf").unwrap_err();
         let msg = e.to_string();
         assert!(msg.starts_with("b.gdf:6:"), "{msg}");
+        // NPAN larger than the file can hold is refused before allocating.
         let e =
             read_gdf_str("title\n1 9.81\n0 0\n2\n0 0 0 1 0 0 1 1 0 0 1 0\n", "c.gdf").unwrap_err();
-        assert!(e.to_string().contains("end of file"));
+        assert!(
+            e.to_string().contains(
+                "c.gdf:4: NPAN = 2 panels, but the file (43 bytes) has room for at most 1"
+            ),
+            "{e}"
+        );
+        let e =
+            read_gdf_str("title\n1 9.81\n0 0\n1\n0 0 0 1 0 0 1 1 0 0 1\n", "d.gdf").unwrap_err();
+        assert!(e.to_string().contains("end of file"), "{e}");
         assert!(read_stl_bytes(b"garbage", "g.stl").is_err());
         let e = read_mesh(Path::new("/nonexistent/mesh.gdf")).unwrap_err();
         assert!(e.to_string().contains("/nonexistent/mesh.gdf"));

@@ -81,6 +81,12 @@ impl BodyArgs {
                     self.mode
                 );
             };
+            // The file's mass is the model's here: check it (the rest was checked on reading).
+            let one = d.select_dofs(|dof| dof.body == 0 && dof.mode == mode);
+            if one.n() == 1 {
+                wec_hydro::validate::check_mass(&one)
+                    .with_context(|| format!("--hydro {}", path.display()))?;
+            }
             return OneBody::data(&d, mode).with_context(|| format!("--hydro {}", path.display()));
         }
         let Some(radius) = radius_override.or(self.radius) else {
