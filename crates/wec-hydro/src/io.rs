@@ -512,43 +512,14 @@ pub fn write_hydro_json(data: &HydroData, path: &Path) -> Result<(), HydroError>
     })
 }
 
-/// Write `bytes` to `path` atomically, as [`write_hydro_json`] does: a temporary file in the
-/// same directory, flushed, then renamed over `path`; on error `path` is untouched.
+/// Write `bytes` to `path` as [`write_hydro_json`] does, by the output-file policy of
+/// [`wec_waves::files`] (a regular file replaced atomically; a device or FIFO written in
+/// place; a symbolic link followed).
 pub(crate) fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), HydroError> {
-    let file = path.display().to_string();
-    let io_err = |source| HydroError::Io {
-        file: file.clone(),
+    wec_waves::files::write_file(path, bytes).map_err(|source| HydroError::Io {
+        file: path.display().to_string(),
         source,
-    };
-    let name = path.file_name().ok_or_else(|| {
-        io_err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "the path has no file name",
-        ))
-    })?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}-b{}",
-        name.to_string_lossy(),
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| {
-        let mut f = fs::File::create_new(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(io_err(e));
-    }
-    Ok(())
+    })
 }
 
 /// 1-based line of a byte offset.

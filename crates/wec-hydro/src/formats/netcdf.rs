@@ -73,7 +73,8 @@ pub(crate) fn read_capped(path: &Path) -> Result<Vec<u8>, HydroError> {
             format!("file is {len} bytes, more than the {MAX_FILE_BYTES} accepted"),
         ));
     }
-    std::fs::read(path).map_err(io)
+    // Bounded also for devices and FIFOs, whose metadata length is 0 (`/dev/zero`).
+    wec_waves::files::read_bytes(path).map_err(io)
 }
 
 /// A [`HydroError::Parse`] for a binary file (line 0: the whole file).
@@ -121,7 +122,19 @@ pub(crate) fn capytaine_mode_name(mode: Mode) -> &'static str {
 pub fn read_capytaine_nc(path: &Path) -> Result<HydroData, HydroError> {
     let file = path.display().to_string();
     let bytes = read_capped(path)?;
-    guarded(&file, || read_capytaine_nc_bytes(bytes, &file))
+    let data = guarded(&file, || read_capytaine_nc_bytes(bytes, &file))?;
+    // Physical sanity where the data enter (crate::validate).
+    crate::validate::check_data(&data)
+        .map_err(|e| HydroError::Invalid(format!("{file}: {}", strip_invalid(e))))?;
+    Ok(data)
+}
+
+/// The message of an [`HydroError::Invalid`] without its prefix (others unchanged).
+fn strip_invalid(e: HydroError) -> String {
+    match e {
+        HydroError::Invalid(m) => m,
+        other => other.to_string(),
+    }
 }
 
 /// [`read_capytaine_nc`] on the bytes of a file (`file` names it in errors). May panic only
