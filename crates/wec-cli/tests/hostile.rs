@@ -505,7 +505,7 @@ fn dev_zero_as_input_is_refused() {
             "--damping",
             "1e5",
         ],
-        "NUL byte at offset 0",
+        "/dev/zero:0: unknown content",
     );
     assert_error(
         &["bem", "--mesh", "/dev/zero.gdf", "--omega", "1"],

@@ -12,8 +12,8 @@
 //!   diagonal, the maximum over all frequencies and the DOFs `k` of the same kind
 //!   (translations or rotations; a DOF without damping, e.g. a cylinder's yaw, holds only
 //!   round-off): negative damping beyond print precision or BEM noise creates energy; refused
-//!   when it holds at more than [`NEGATIVE_DAMPING_SHARE`] of the frequencies, a warning for
-//!   isolated spikes;
+//!   when it holds at [`NEGATIVE_DAMPING_SHARE`] (90 %) of the frequencies or more (a sign
+//!   error), a warning otherwise;
 //! * hydrostatic heave stiffness of each body with an active heave DOF `K_33 ≥ 0` (negative:
 //!   the body is statically unstable, refused); `K_33 = 0` is returned as a warning (a
 //!   missing water-plane: a fully submerged body, or a damaged file);
@@ -31,10 +31,10 @@ use crate::error::HydroError;
 use crate::model::Hydrodynamics;
 use wec_waves::Depth;
 
-/// Relative tolerance on negative diagonal damping: `B_jj ≥ −DAMPING_NOISE · max |B_kk|`.
-/// 1e−3 is above the noise of 6-digit tables and of the BEM near zero frequency (≤ 1e−5 of
-/// the peak on the project's meshes), and far below a sign error (−100 %).
-pub const DAMPING_NOISE: f64 = 1e-3;
+/// Relative tolerance on negative diagonal damping: `B_jj ≥ −DAMPING_NOISE · max |B_kk|`:
+/// the import checks' threshold ([`crate::import::NEGATIVE_DAMPING_REFUSE`], 1 %: beyond any
+/// print precision or BEM noise, far below a sign error), so that both apply one policy.
+pub const DAMPING_NOISE: f64 = crate::import::NEGATIVE_DAMPING_REFUSE;
 
 /// `"body mode"` of DOF `i`, for messages.
 fn dof_name(data: &HydroData, i: usize) -> String {
@@ -47,10 +47,13 @@ fn dof_name(data: &HydroData, i: usize) -> String {
     format!("{body} {}", d.mode.name())
 }
 
-/// Negative damping beyond noise at more than this share of the frequencies of one DOF (or
-/// at all of them) refuses the data; fewer are isolated spikes (irregular frequencies of a
-/// BEM without removal): a warning naming them.
-pub const NEGATIVE_DAMPING_SHARE: f64 = 0.1;
+/// Negative damping beyond noise at this share of the frequencies of one DOF or more is
+/// refused where data enter: the sign convention is wrong or the file damaged, and no option
+/// overrides it. Fewer are warnings here; the finer policy of the import checks
+/// ([`crate::import::NEGATIVE_DAMPING_SHARE`], 10 %, overridable by `--force`) applies on
+/// top in `wec_hydro::formats::read`. (Real BEM data can hold long negative stretches on a DOF
+/// of negligible damping: Capytaine's RM3 spar in surge, 55 % of its frequencies.)
+pub const NEGATIVE_DAMPING_SHARE: f64 = 0.9;
 
 /// Check `data` by all the rules of the module doc ([`check_data`] and [`check_mass`]).
 /// Returns warnings (with numbers) when usable, else an [`HydroError::Invalid`] naming the
@@ -153,14 +156,15 @@ pub fn check_data(data: &HydroData) -> Result<Vec<String>, HydroError> {
             data.omega[k],
             negative.len()
         );
-        if share > NEGATIVE_DAMPING_SHARE || negative.len() == nw {
+        if share >= NEGATIVE_DAMPING_SHARE {
             return bad(format!(
                 "{what}: negative damping creates energy (wrong sign convention or a damaged \
                  file?)"
             ));
         }
         warnings.push(format!(
-            "{what}: isolated negative values (irregular frequencies?)"
+            "{what}: negative damping at part of the frequencies (irregular frequencies or BEM \
+             noise?)"
         ));
     }
 
