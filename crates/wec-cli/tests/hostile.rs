@@ -532,3 +532,51 @@ fn dev_zero_as_input_is_refused() {
     );
     fs::remove_dir_all(&d).unwrap();
 }
+
+/// Issue 11 reproducer 6: a dimension the body does not use is an error, not ignored.
+#[test]
+fn bem_inapplicable_dimension_is_an_error() {
+    assert_error(
+        &[
+            "bem", "--body", "hemisphere", "--radius", "5", "--draft", "99", "--omega", "1",
+        ],
+        "--draft = 99 does not apply to --body hemisphere: it takes --radius (its draught is its radius)",
+    );
+    assert_error(
+        &[
+            "bem", "--body", "box", "--length", "4", "--width", "2", "--draft", "1", "--radius",
+            "3", "--omega", "1",
+        ],
+        "--radius = 3 does not apply to --body box",
+    );
+}
+
+/// Issue 11 reproducer 8: `wec bem --body plate` works with its default symmetry (two
+/// mirror planes) and equals the solve without symmetry.
+#[test]
+fn bem_plate_default_symmetry_works() {
+    let base = [
+        "bem",
+        "--body",
+        "plate",
+        "--width",
+        "4",
+        "--thickness",
+        "0.4",
+        "--draft",
+        "3",
+        "--panels",
+        "16",
+        "--dofs",
+        "surge",
+        "--omega",
+        "1",
+        "--json",
+    ];
+    let sym = json_of(&base);
+    let full = json_of(&[&base[..], &["--symmetry", "none"]].concat());
+    let a = |v: &serde_json::Value| v["added_mass"][0][0][0].as_f64().unwrap();
+    let (s, f) = (a(&sym), a(&full));
+    // The symmetry reduction is exact up to round-off (tolerance as in tests/bem.rs).
+    assert!(s > 0.0 && ((s - f) / f).abs() < 1e-6, "{s} vs {f}");
+}

@@ -206,7 +206,7 @@ pub fn check_data(data: &HydroData) -> Result<Vec<String>, HydroError> {
                 ("centre of gravity", b.centre_of_gravity),
             ] {
                 if let Some(p) = p {
-                    if !(p[2] > -h) {
+                    if p[2].is_nan() || p[2] <= -h {
                         return bad(format!(
                             "the {what} of body {} is at z = {} m, at or below the sea bed at \
                              z = −{h} m: the water depth is shallower than the body",
@@ -224,7 +224,7 @@ pub fn check_data(data: &HydroData) -> Result<Vec<String>, HydroError> {
 fn mass_matrix(m: &DMatrix<f64>, label: &dyn Fn(usize) -> String) -> Result<(), HydroError> {
     let n = m.nrows();
     for i in 0..n {
-        if !(m[(i, i)] > 0.0) {
+        if m[(i, i)].is_nan() || m[(i, i)] <= 0.0 {
             return Err(HydroError::Invalid(format!(
                 "mass of {} is {} (kg or kg·m²): expected > 0",
                 label(i),

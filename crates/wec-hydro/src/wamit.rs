@@ -375,7 +375,7 @@ fn check_not_truncated(path: &Path, text: &str) -> Result<(), HydroError> {
 /// have (the `.hst`: every mode pair).
 fn check_table<G: Ord + Copy, M: Ord + Copy>(
     path: &Path,
-    rows: &[(usize, G, M)],
+    rows: &[TableRow<G, M>],
     group_name: impl Fn(G) -> String,
     member_name: impl Fn(M) -> String,
     complete: Option<Vec<M>>,
@@ -440,6 +440,9 @@ fn check_table<G: Ord + Copy, M: Ord + Copy>(
     }
     Ok(())
 }
+
+/// A row of a table for [`check_table`]: `(line, group, member)`.
+type TableRow<G, M> = (usize, G, M);
 
 /// Group key of a frequency: (0 zero, 1 infinite, 2 finite; ω's bits).
 fn frequency_key(f: Frequency) -> (u8, u64) {
@@ -578,7 +581,7 @@ pub fn read_radiation(
         return Err(parse_error(path, 0, "no data rows"));
     }
     check_not_truncated(path, &text)?;
-    let table: Vec<(usize, (u8, u64), (usize, usize))> = rows
+    let table: Vec<TableRow<(u8, u64), (usize, usize)>> = rows
         .iter()
         .map(|r| (r.line, frequency_key(r.freq), (r.i, r.j)))
         .collect();
@@ -660,7 +663,7 @@ pub fn read_excitation(
     // values[heading][freq][mode]
     let mut values: Vec<Vec<DVector<Complex64>>> = Vec::new();
     let (rho, g, l) = (scales.density, scales.gravity, scales.length_scale);
-    let mut table: Vec<(usize, (u64, u64), usize)> = Vec::new();
+    let mut table: Vec<TableRow<(u64, u64), usize>> = Vec::new();
     for (line, t) in data_lines(&text) {
         if t.len() != 7 {
             return Err(parse_error(
@@ -750,7 +753,7 @@ fn read_pair_matrix(
 ) -> Result<DMatrix<f64>, HydroError> {
     let mut m = DMatrix::zeros(n_modes, n_modes);
     let mut any = false;
-    let mut table: Vec<(usize, (), (usize, usize))> = Vec::new();
+    let mut table: Vec<TableRow<(), (usize, usize)>> = Vec::new();
     for (line, t) in data_lines(text) {
         if t.len() != 3 {
             return Err(parse_error(

@@ -536,7 +536,7 @@ pub fn rectangular_box(
 
 /// A thin surface-piercing vertical plate (a bottom-hinged flap without its hinge): width
 /// `width` along y, thickness `thickness` along x, draught `draft` [m]; `n_w × n_z` panels on
-/// each face, one panel across the thickness.
+/// each face, two across the thickness (so the mesh keeps both mirror symmetries).
 pub fn thin_plate(
     width: f64,
     thickness: f64,
@@ -544,7 +544,9 @@ pub fn thin_plate(
     n_w: usize,
     n_z: usize,
 ) -> Result<Mesh, BemError> {
-    rectangular_box(thickness, width, draft, 1, n_w, n_z)
+    // Two panels across the thickness, so that the mesh splits on x = 0 and the plate has
+    // the mirror symmetries (xOz, yOz) its shape has (one straddling panel had none).
+    rectangular_box(thickness, width, draft, 2, n_w, n_z)
 }
 
 /// An interior free-surface lid at depth `z` [m] for any body whose cross-section at that

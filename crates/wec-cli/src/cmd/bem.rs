@@ -391,6 +391,7 @@ fn build_mesh(a: &BemArgs) -> Result<(SymmetricMesh, Option<Mesh>, String)> {
     let Some(kind) = a.body else {
         bail!("give --mesh FILE or --body hemisphere|cylinder|annulus|float|box|plate");
     };
+    check_dimensions(kind, a)?;
     let n = a.panels;
     if !(8..=4096).contains(&n) || !n.is_multiple_of(4) {
         bail!("--panels = {n} is out of range: expected a multiple of 4 between 8 and 4096");
@@ -490,6 +491,44 @@ fn build_mesh(a: &BemArgs) -> Result<(SymmetricMesh, Option<Mesh>, String)> {
             Ok((part, lid, desc))
         }
     }
+}
+
+/// Refuse a dimension flag the body kind does not use (it would be silently ignored, e.g.
+/// `--body hemisphere --draft 99`: a hemisphere's draught is its radius).
+fn check_dimensions(kind: BodyKind, a: &BemArgs) -> Result<()> {
+    let used: &[&str] = match kind {
+        BodyKind::Hemisphere => &["--radius"],
+        BodyKind::Cylinder => &["--radius", "--draft"],
+        BodyKind::Annulus => &["--radius", "--inner-radius", "--draft"],
+        BodyKind::Float => &["--radius"],
+        BodyKind::Box => &["--length", "--width", "--draft"],
+        BodyKind::Plate => &["--width", "--thickness", "--draft"],
+    };
+    let given = [
+        ("--radius", a.radius),
+        ("--inner-radius", a.inner_radius),
+        ("--draft", a.draft),
+        ("--length", a.length),
+        ("--width", a.width),
+        ("--thickness", a.thickness),
+    ];
+    for (flag, v) in given {
+        if let Some(v) = v {
+            if !used.contains(&flag) {
+                bail!(
+                    "{flag} = {v} does not apply to --body {}: it takes {}{}",
+                    format!("{kind:?}").to_ascii_lowercase(),
+                    used.join(", "),
+                    if kind == BodyKind::Hemisphere {
+                        " (its draught is its radius)"
+                    } else {
+                        ""
+                    }
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The lid points in the fundamental region of `sym` (their images give the whole lid; a

@@ -251,6 +251,9 @@ fn line_spans(v: &[u8]) -> Vec<(usize, usize)> {
     out
 }
 
+/// Runs one input: `true` when the reader accepted it.
+pub type RunFn = Box<dyn FnMut(&[u8]) -> bool>;
+
 /// A fuzz target: seeds and a function that runs one input (returning whether the reader
 /// accepted it; errors are fine).
 pub struct Target {
@@ -259,7 +262,7 @@ pub struct Target {
     /// Seed inputs (real files or generated ones).
     pub seeds: Vec<Vec<u8>>,
     /// Run one input; `Ok(true)` accepted, `Ok(false)` refused with an error.
-    pub run: Box<dyn FnMut(&[u8]) -> bool>,
+    pub run: RunFn,
 }
 
 /// Run settings.
