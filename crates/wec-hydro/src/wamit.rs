@@ -773,14 +773,19 @@ fn read_pair_matrix(
         return Err(parse_error(path, 0, "no data rows"));
     }
     check_not_truncated(path, text)?;
-    // WAMIT writes every pair of the run's 6N modes.
-    let all: Vec<(usize, usize)> = (0..n_modes)
-        .flat_map(|i| (0..n_modes).map(move |j| (i, j)))
+    // Every pair of the modes the file lists (WAMIT writes all pairs of the run's modes; a
+    // writer of active modes only writes their pairs): a dropped row leaves a pair missing.
+    let mut listed: Vec<usize> = table.iter().flat_map(|&(_, _, (i, j))| [i, j]).collect();
+    listed.sort_unstable();
+    listed.dedup();
+    let all: Vec<(usize, usize)> = listed
+        .iter()
+        .flat_map(|&i| listed.iter().map(move |&j| (i, j)))
         .collect();
     check_table(
         path,
         &table,
-        |()| format!("the {n_modes} x {n_modes} matrix"),
+        |()| format!("the {0} x {0} matrix of the listed modes", listed.len()),
         |(i, j)| format!("I = {}, J = {}", i + 1, j + 1),
         Some(all),
     )?;

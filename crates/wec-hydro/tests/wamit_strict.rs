@@ -132,11 +132,11 @@ fn wrong_body_count_is_refused() {
         out.insert_str(at, &(third + "\n\n"));
         out
     });
-    // 3 bodies = 18 modes: the .1 and .3 have no rows for body 3 (allowed there, as WAMIT
-    // may omit zero entries), the .hst misses pairs of modes 13-18.
+    // 3 bodies = 18 modes, but no file has coefficients for modes 13-18.
     let e = error_of(&p);
     assert!(
-        e.contains("rm3.hst:2: the 18 x 18 matrix has no row for I = 1, J = 13"),
+        e.contains("no added mass or damping for body 3 (modes 13–18)")
+            && e.contains("wrong body count?"),
         "{e}"
     );
 }
