@@ -49,6 +49,10 @@ struct CaseToml {
     drag: Vec<Spanned<DragToml>>,
     waves: Option<Spanned<WavesToml>>,
     analysis: Option<Spanned<AnalysisToml>>,
+    /// The `[sweep]` table: read by [`crate::sweep::SeaStateTable::from_case_text`], ignored by a
+    /// single run.
+    #[allow(dead_code)]
+    sweep: Option<toml::Value>,
 }
 
 #[derive(Deserialize, Debug)]

@@ -22,6 +22,7 @@ pub mod model;
 pub mod run;
 pub mod single;
 pub mod stats;
+pub mod sweep;
 
 pub use error::CaseError;
 pub use model::{

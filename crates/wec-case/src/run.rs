@@ -328,6 +328,24 @@ pub type Progress<'a> = &'a mut dyn FnMut(usize, f64, f64);
 /// periods), from `average_from` if given; a hydraulic PTO averages from t = 0 by default
 /// (every run of its Θ iteration starts at its own mean gas state).
 pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> {
+    simulate_shared(case, None, progress)
+}
+
+/// The memory functions (3.51) a time-domain run of `case` uses: they depend on the bodies
+/// and their hydrodynamics only, not on the waves or the PTOs, so a sweep computes them once
+/// and passes them to [`simulate_shared`] for every sea state.
+pub fn memory_functions(case: &Case) -> Result<MemoryFunctions> {
+    MemoryFunctions::compute(&case.system.assembly, &SimulationConfig::default().memory)
+        .ctx(|| "memory functions".into())
+}
+
+/// As [`simulate`], with the memory functions given (from [`memory_functions`] of a case with
+/// the same bodies) instead of computed: the same numbers, bit for bit.
+pub fn simulate_shared(
+    case: &Case,
+    memory: Option<&MemoryFunctions>,
+    progress: Option<Progress<'_>>,
+) -> Result<TimeRun> {
     let Domain::Time(ts) = &case.domain else {
         return Err(CaseError::Invalid("not a time-domain case".into()));
     };
@@ -381,9 +399,17 @@ pub fn simulate(case: &Case, progress: Option<Progress<'_>>) -> Result<TimeRun> 
             .then(|| sys.mooring_stiffness.clone()),
         ..SimulationConfig::default()
     };
-    let memory = MemoryFunctions::compute(asm, &config.memory).ctx(|| "memory functions".into())?;
+    let computed;
+    let memory = match memory {
+        Some(m) => m,
+        None => {
+            computed =
+                MemoryFunctions::compute(asm, &config.memory).ctx(|| "memory functions".into())?;
+            &computed
+        }
+    };
     let wave = WaveInput::Components(case.sea.components());
-    let sim = Simulation::with_memory(asm, &memory, &wave, &config)?;
+    let sim = Simulation::with_memory(asm, memory, &wave, &config)?;
     let state_space = sim.state_space().map(|f| StateSpaceSummary {
         order: f.order,
         fit_error: f.fit_error,
@@ -773,6 +799,15 @@ pub struct Results {
 
 /// Choose the PTO coefficients and run the case in its domain.
 pub fn run(case: &mut Case, progress: Option<Progress<'_>>) -> Result<Results> {
+    run_shared(case, None, progress)
+}
+
+/// As [`run`], with the time domain's memory functions given ([`simulate_shared`]).
+pub fn run_shared(
+    case: &mut Case,
+    memory: Option<&MemoryFunctions>,
+    progress: Option<Progress<'_>>,
+) -> Result<Results> {
     choose_pto_coefficients(case)?;
     match &case.domain {
         Domain::Frequency => Ok(Results {
@@ -780,7 +815,7 @@ pub fn run(case: &mut Case, progress: Option<Progress<'_>>) -> Result<Results> {
             time: None,
         }),
         Domain::Time(_) => {
-            let tr = simulate(case, progress)?;
+            let tr = simulate_shared(case, memory, progress)?;
             Ok(Results {
                 stats: time_stats(case, &tr)?,
                 time: Some(tr),
