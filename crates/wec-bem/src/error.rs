@@ -15,6 +15,9 @@ pub enum BemError {
         /// The allowed range, in words.
         allowed: String,
     },
+    /// A required setting is missing or a setting does not apply; the message names it.
+    #[error("{0}")]
+    Input(String),
     /// A mesh that cannot be used (open, inward-facing, above the water, degenerate, …).
     #[error("invalid mesh: {0}")]
     Mesh(String),

@@ -3,16 +3,20 @@
 //!
 //! * [`mesh`]: panel meshes, generators (hemisphere, cylinder, annulus, the Exercise 3.3 float,
 //!   boxes and plates), file formats (STL, WAMIT `.gdf`, NEMOH), checks and clipping;
+//! * [`geometry`]: generated bodies and mesh files prepared for the solver (resolution,
+//!   symmetry, lid): the meshing policy every front door shares;
 //! * [`hydrostatics`]: volume, centre of buoyancy, waterplane, 6×6 stiffness, mass;
 //! * [`rankine`]: exact integrals of `1/r` and its gradient over flat panels;
 //! * [`symmetry`]: mirror planes and rotational symmetry (block-circulant matrices);
 //! * [`solver`]: the constant-panel source-distribution solver producing a
 //!   [`wec_hydro::HydroData`].
 
+#![warn(missing_docs)]
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod error;
+pub mod geometry;
 pub mod green;
 pub mod hydrostatics;
 pub mod mesh;

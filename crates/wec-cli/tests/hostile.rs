@@ -540,14 +540,14 @@ fn bem_inapplicable_dimension_is_an_error() {
         &[
             "bem", "--body", "hemisphere", "--radius", "5", "--draft", "99", "--omega", "1",
         ],
-        "--draft = 99 does not apply to --body hemisphere: it takes --radius (its draught is its radius)",
+        "--draft = 99 does not apply to a hemisphere: it takes --radius (its draught is its radius)",
     );
     assert_error(
         &[
             "bem", "--body", "box", "--length", "4", "--width", "2", "--draft", "1", "--radius",
             "3", "--omega", "1",
         ],
-        "--radius = 3 does not apply to --body box",
+        "--radius = 3 does not apply to a box",
     );
 }
 

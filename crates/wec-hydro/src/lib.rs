@@ -5,6 +5,8 @@
 //! `N` bodies, whatever their source — the analytic heaving hemisphere, a table read from a
 //! file ([`HydroData`]), or the project's own boundary-element solver.
 
+#![warn(missing_docs)]
+
 pub mod checks;
 pub mod data;
 pub mod dof;

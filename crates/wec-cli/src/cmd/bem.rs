@@ -12,12 +12,11 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use serde_json::{json, Value};
-use wec_bem::mesh::generate::{
-    annulus, hemisphere_graded, lid_from_waterline, rectangular_box, thin_plate, vertical_cylinder,
-    Axisymmetric, ConicalFloat,
+use wec_bem::geometry::{
+    prepare_file, prepare_geometry, Dimensions, Geometry, GeometryKind, MeshOptions, SymmetryChoice,
 };
-use wec_bem::mesh::io::{read_mesh, write_gdf, write_stl_ascii};
-use wec_bem::{solve, Body, Mesh, Point, Problem, SolverOptions, SymmetricMesh, Symmetry};
+use wec_bem::mesh::io::{write_gdf, write_stl_ascii};
+use wec_bem::{solve, Body, Mesh, Point, Problem, SolverOptions, SymmetricMesh};
 use wec_hydro::{Depth, Hydrodynamics, Mode};
 
 use crate::report::Report;
@@ -336,219 +335,71 @@ fn parse_point(flag: &str, s: &str) -> Result<Point> {
     Ok(Point::new(v[0], v[1], v[2]))
 }
 
-fn need(v: Option<f64>, flag: &str, body: &str) -> Result<f64> {
-    match v {
-        Some(x) => Ok(positive(flag, x)?),
-        None => bail!("--body {body} needs {flag}"),
+/// The library's symmetry choice for the flag.
+fn symmetry_choice(s: SymmetryArg) -> SymmetryChoice {
+    match s {
+        SymmetryArg::Auto => SymmetryChoice::Auto,
+        SymmetryArg::None => SymmetryChoice::None,
+        SymmetryArg::MirrorY => SymmetryChoice::MirrorY,
+        SymmetryArg::MirrorXy => SymmetryChoice::MirrorXy,
+        SymmetryArg::Rotation => SymmetryChoice::Rotation,
     }
 }
 
-/// Panels along a length `l` for a target panel size `h` (at least 1).
-fn count(l: f64, h: f64) -> usize {
-    ((l / h).ceil() as usize).max(1)
+/// The flag spelling of a dimension field (`inner_radius` → `--inner-radius`).
+fn flag_name(field: &str) -> String {
+    format!("--{}", field.replace('_', "-"))
 }
 
-/// The mesh (stored part), the lid (stored part, if any) and a description.
+/// The mesh (stored part), the lid (stored part, if any) and a description: the library's
+/// meshing policy (`wec_bem::geometry`) with the flags' names in its messages.
 fn build_mesh(a: &BemArgs) -> Result<(SymmetricMesh, Option<Mesh>, String)> {
-    if let Some(path) = &a.mesh {
+    let opts = MeshOptions {
+        panels: a.panels,
+        symmetry: symmetry_choice(a.symmetry),
+        lid: !a.no_lid,
+        clip: a.clip,
+    };
+    let rename = |e: wec_bem::BemError| {
+        let m = e.to_string();
+        let m = if let Some(rest) = m.strip_prefix("panels = ") {
+            format!("--panels = {rest}")
+        } else if let Some(rest) = m.strip_prefix("symmetry = ") {
+            format!("--symmetry = {rest}")
+        } else {
+            m
+        };
+        anyhow::anyhow!(m)
+    };
+    let prepared = if let Some(path) = &a.mesh {
         if a.body.is_some() {
             bail!("give either --mesh FILE or --body KIND, not both");
         }
-        let mut m = read_mesh(path).with_context(|| format!("--mesh {}", path.display()))?;
-        if a.clip {
-            m.part = m.part.clipped_at_waterline();
-        }
-        let sym = match a.symmetry {
-            SymmetryArg::Auto => m.symmetry,
-            SymmetryArg::None => Symmetry::None,
-            SymmetryArg::MirrorY => Symmetry::MirrorY,
-            SymmetryArg::MirrorXy => Symmetry::MirrorXY,
-            SymmetryArg::Rotation => bail!(
-                "--symmetry rotation needs a generated body of revolution; for a mesh file \
-                 use none, mirror-y or mirror-xy"
-            ),
+        prepare_file(path, &opts)
+            .map_err(rename)
+            .with_context(|| format!("--mesh {}", path.display()))?
+    } else {
+        let Some(kind) = a.body else {
+            bail!("give --mesh FILE or --body hemisphere|cylinder|annulus|float|box|plate");
         };
-        let full = m.full();
-        let part = if sym == m.symmetry {
-            m
-        } else {
-            SymmetricMesh::from_full(&full, sym)
-                .with_context(|| format!("--symmetry for --mesh {}", path.display()))?
+        let kind = match kind {
+            BodyKind::Hemisphere => GeometryKind::Hemisphere,
+            BodyKind::Cylinder => GeometryKind::Cylinder,
+            BodyKind::Annulus => GeometryKind::Annulus,
+            BodyKind::Float => GeometryKind::Float,
+            BodyKind::Box => GeometryKind::Box,
+            BodyKind::Plate => GeometryKind::Plate,
         };
-        // Check before building the lid, for a clear message on a bad mesh.
-        full.check(&[])
-            .with_context(|| format!("--mesh {}", path.display()))?;
-        let lid = if a.no_lid {
-            None
-        } else {
-            let l = lid_from_waterline(&full, 2)
-                .with_context(|| format!("lid of --mesh {} (use --no-lid)", path.display()))?;
-            Some(lid_part(&l, part.symmetry))
+        let dims = Dimensions {
+            radius: a.radius,
+            inner_radius: a.inner_radius,
+            draft: a.draft,
+            length: a.length,
+            width: a.width,
+            thickness: a.thickness,
         };
-        let desc = format!("mesh {}", path.display());
-        return Ok((part, lid, desc));
-    }
-    let Some(kind) = a.body else {
-        bail!("give --mesh FILE or --body hemisphere|cylinder|annulus|float|box|plate");
+        let g = Geometry::new(kind, dims, &flag_name).map_err(|e| anyhow::anyhow!(e))?;
+        prepare_geometry(&g, &opts).map_err(rename)?
     };
-    check_dimensions(kind, a)?;
-    let n = a.panels;
-    if !(8..=4096).contains(&n) || !n.is_multiple_of(4) {
-        bail!("--panels = {n} is out of range: expected a multiple of 4 between 8 and 4096");
-    }
-    let revolution =
-        |ax: Axisymmetric, desc: String| -> Result<(SymmetricMesh, Option<Mesh>, String)> {
-            let sym = match a.symmetry {
-                SymmetryArg::Auto | SymmetryArg::Rotation => Symmetry::Rotation(n),
-                SymmetryArg::None => Symmetry::None,
-                SymmetryArg::MirrorY => Symmetry::MirrorY,
-                SymmetryArg::MirrorXy => Symmetry::MirrorXY,
-            };
-            let mesh = ax.mesh(sym)?;
-            let lid = if a.no_lid {
-                None
-            } else {
-                // A few rings of lid points remove the interior eigen-solutions (the results
-                // through the first irregular frequency of the hemisphere are smooth with even
-                // one ring); more rows only enlarge the least-squares blocks.
-                let n_r = n.div_ceil(24).max(2);
-                Some(ax.lid(0.0, n_r, sym)?.part)
-            };
-            Ok((mesh, lid, desc))
-        };
-    match kind {
-        BodyKind::Hemisphere => {
-            let r = need(a.radius, "--radius", "hemisphere")?;
-            // Meridian graded towards the waterline (γ = 0.6), n/4 panels down.
-            let ax = hemisphere_graded(r, n, (n / 4).max(2), 0.6)?;
-            revolution(
-                ax,
-                format!("hemisphere a = {r} m, {n} × {} panels (graded)", n / 4),
-            )
-        }
-        BodyKind::Cylinder => {
-            let r = need(a.radius, "--radius", "cylinder")?;
-            let t = need(a.draft, "--draft", "cylinder")?;
-            let h = std::f64::consts::TAU * r / n as f64;
-            let ax = vertical_cylinder(r, t, n, count(t, h), count(r, h))?;
-            revolution(ax, format!("vertical cylinder a = {r} m, draft {t} m"))
-        }
-        BodyKind::Annulus => {
-            let r = need(a.radius, "--radius", "annulus")?;
-            let b = need(a.inner_radius, "--inner-radius", "annulus")?;
-            let t = need(a.draft, "--draft", "annulus")?;
-            let h = std::f64::consts::TAU * r / n as f64;
-            let ax = annulus(r, b, t, n, count(t, h), count((r - b).abs(), h))?;
-            revolution(ax, format!("annulus a = {r} m, b = {b} m, draft {t} m"))
-        }
-        BodyKind::Float => {
-            let r = need(a.radius, "--radius", "float")?;
-            let f = ConicalFloat::exercise_3_3(r);
-            let h = std::f64::consts::TAU * r / n as f64;
-            let cone = (f.a - f.b).hypot(f.bottom_depth() - f.c);
-            let ax = f.closed(n, count(f.c, h), count(cone, h), count(f.bottom_depth(), h))?;
-            revolution(
-                ax,
-                format!("Ex. 3.3 float a = {r} m (closed, hole of radius {})", f.b),
-            )
-        }
-        BodyKind::Box | BodyKind::Plate => {
-            let (mesh, desc) = if kind == BodyKind::Box {
-                let l = need(a.length, "--length", "box")?;
-                let w = need(a.width, "--width", "box")?;
-                let t = need(a.draft, "--draft", "box")?;
-                let h = l.max(w).max(t) / n as f64;
-                let even = |k: usize| k + k % 2;
-                (
-                    rectangular_box(l, w, t, even(count(l, h)), even(count(w, h)), count(t, h))?,
-                    format!("box {l} × {w} m, draft {t} m"),
-                )
-            } else {
-                let w = need(a.width, "--width", "plate")?;
-                let th = need(a.thickness, "--thickness", "plate")?;
-                let t = need(a.draft, "--draft", "plate")?;
-                let h = w.max(t) / n as f64;
-                let even = |k: usize| k + k % 2;
-                (
-                    thin_plate(w, th, t, even(count(w, h)), count(t, h))?,
-                    format!("plate {w} m wide, {th} m thick, draft {t} m"),
-                )
-            };
-            let sym = match a.symmetry {
-                SymmetryArg::Auto | SymmetryArg::MirrorXy => Symmetry::MirrorXY,
-                SymmetryArg::MirrorY => Symmetry::MirrorY,
-                SymmetryArg::None => Symmetry::None,
-                SymmetryArg::Rotation => {
-                    bail!("--symmetry rotation: a box is not a body of revolution")
-                }
-            };
-            let part = SymmetricMesh::from_full(&mesh, sym)?;
-            let lid = if a.no_lid {
-                None
-            } else {
-                Some(lid_part(&lid_from_waterline(&mesh, 2)?, sym))
-            };
-            Ok((part, lid, desc))
-        }
-    }
-}
-
-/// Refuse a dimension flag the body kind does not use (it would be silently ignored, e.g.
-/// `--body hemisphere --draft 99`: a hemisphere's draught is its radius).
-fn check_dimensions(kind: BodyKind, a: &BemArgs) -> Result<()> {
-    let used: &[&str] = match kind {
-        BodyKind::Hemisphere => &["--radius"],
-        BodyKind::Cylinder => &["--radius", "--draft"],
-        BodyKind::Annulus => &["--radius", "--inner-radius", "--draft"],
-        BodyKind::Float => &["--radius"],
-        BodyKind::Box => &["--length", "--width", "--draft"],
-        BodyKind::Plate => &["--width", "--thickness", "--draft"],
-    };
-    let given = [
-        ("--radius", a.radius),
-        ("--inner-radius", a.inner_radius),
-        ("--draft", a.draft),
-        ("--length", a.length),
-        ("--width", a.width),
-        ("--thickness", a.thickness),
-    ];
-    for (flag, v) in given {
-        if let Some(v) = v {
-            if !used.contains(&flag) {
-                bail!(
-                    "{flag} = {v} does not apply to --body {}: it takes {}{}",
-                    format!("{kind:?}").to_ascii_lowercase(),
-                    used.join(", "),
-                    if kind == BodyKind::Hemisphere {
-                        " (its draught is its radius)"
-                    } else {
-                        ""
-                    }
-                );
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The lid points in the fundamental region of `sym` (their images give the whole lid; a
-/// point on a symmetry plane appears twice, which only repeats an equation).
-fn lid_part(lid: &Mesh, sym: Symmetry) -> Mesh {
-    if sym == Symmetry::None {
-        return lid.clone();
-    }
-    let tol = 1e-9 * lid.size().max(1e-300);
-    let panels = lid.panels().unwrap_or_default();
-    let faces = lid
-        .faces
-        .iter()
-        .zip(&panels)
-        .filter(|(_, p)| sym.in_fundamental_region(&p.centroid, tol))
-        .map(|(f, _)| *f)
-        .collect();
-    Mesh {
-        vertices: lid.vertices.clone(),
-        faces,
-    }
-    .compacted()
+    Ok((prepared.mesh, prepared.lid, prepared.description))
 }
