@@ -54,6 +54,8 @@ enum Command {
     Convert(cmd::convert::ConvertArgs),
     /// Plot a file the tool writes (time series, hydrodynamic data, tables) as PNG or SVG.
     Plot(cmd::plot::PlotArgs),
+    /// Sweep a case over sea states: power matrix, capture length, MAEP (shards, merge).
+    Sweep(cmd::sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -86,6 +88,7 @@ fn main() -> ExitCode {
         Command::Bem(a) => cmd::bem::run(a),
         Command::Convert(a) => cmd::convert::run(a),
         Command::Plot(a) => cmd::plot::run(a),
+        Command::Sweep(a) => cmd::sweep::run(a),
     };
     match result {
         Ok(report) => match report.print(cli.json) {

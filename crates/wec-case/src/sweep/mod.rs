@@ -631,8 +631,9 @@ impl Sweep {
         done: Vec<CellResult>,
         on_done: Option<&(dyn Fn(&CellResult) + Sync)>,
     ) -> Result<SweepResult> {
-        let mut meta = self.meta(table, shard);
-        meta.warnings.extend(self.check(table)?);
+        let meta = self.meta(table, shard);
+        // Errors only: the coverage warnings are the cells' own.
+        self.check(table)?;
         let have: std::collections::BTreeSet<usize> = done.iter().map(|c| c.index).collect();
         let todo: Vec<Cell> = table
             .cells
@@ -710,9 +711,23 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
-/// The power-matrix bin edges of a table: its own, or 0.5 m × 1 s bins covering its cells.
+/// The power-matrix bin edges of a table: its own; for values on a regular grid, bins
+/// centred on them; else 0.5 m × 1 s bins covering the cells.
 fn edges(table: &SeaStateTable) -> (Vec<f64>, Vec<f64>) {
     let auto = |vals: Vec<f64>, step: f64| -> Vec<f64> {
+        let mut u = vals.clone();
+        u.sort_by(f64::total_cmp);
+        u.dedup();
+        if u.len() >= 2 {
+            let d = (u[u.len() - 1] - u[0]) / (u.len() - 1) as f64;
+            let regular = u
+                .iter()
+                .enumerate()
+                .all(|(i, &x)| (x - (u[0] + i as f64 * d)).abs() <= 1e-9 * d.max(1.0));
+            if regular && d > 0.0 {
+                return (0..=u.len()).map(|i| u[0] + (i as f64 - 0.5) * d).collect();
+            }
+        }
         let lo = vals.iter().cloned().fold(f64::INFINITY, f64::min);
         let hi = vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         if !lo.is_finite() {

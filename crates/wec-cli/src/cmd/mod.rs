@@ -9,4 +9,5 @@ pub mod hydraulic;
 pub mod hydro;
 pub mod plot;
 pub mod run;
+pub mod sweep;
 pub mod time;
