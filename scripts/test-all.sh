@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
 # Every test of wec, in order: the Rust workspace (cargo test), then the Python checks in
-# tests/python (pytest, in a virtual environment made here from tests/python/requirements.txt).
-# A missing tool is an error, never a skip: this script needs cargo and CPython >= 3.9 with venv.
+# tests/python (pytest, in a virtual environment made here from tests/python/requirements.txt),
+# then the browser test of `wec report` in tests/browser (headless Chromium driven by
+# playwright-core, pinned in tests/browser/package-lock.json and installed here by `npm ci`).
+# A missing tool is an error, never a skip: this script needs cargo, CPython >= 3.9 with venv,
+# node >= 18 with npm, and Chromium at /usr/bin/chromium or $CHROMIUM (Debian: apt-get install
+# -y chromium; .ci/run installs it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 fail() { echo "test-all: $*" >&2; exit 1; }
 command -v cargo >/dev/null 2>&1 || fail "cargo not found: install Rust (rustup) first"
+CHROMIUM=${CHROMIUM:-/usr/bin/chromium}
+[ -x "$CHROMIUM" ] || fail "no Chromium at $CHROMIUM: the browser test needs it (Debian: apt-get install -y chromium, or set CHROMIUM=...)"
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 \
+  || fail "node and npm not found: the browser test needs node >= 18 (Debian: apt-get install -y nodejs npm)"
 PY=${PYTHON:-python3}
 command -v "$PY" >/dev/null 2>&1 || fail "$PY not found: the Python tests need CPython >= 3.9 (set PYTHON=...)"
 "$PY" -c 'import sys, venv; sys.exit(sys.version_info < (3, 9))' \
@@ -28,3 +36,7 @@ venv=.venv-test
 "$venv/bin/python" -m pip install -q --disable-pip-version-check -r tests/python/requirements.txt
 # pytest exits 5 when it collects nothing: that is a failure here too (set -e).
 "$venv/bin/python" -m pytest tests/python -q
+
+echo "== browser: tests/browser (wec report in headless Chromium)"
+(cd tests/browser && npm ci --silent --no-audit --no-fund)
+CHROMIUM="$CHROMIUM" BROWSER_TEST_OUT="$target/browser-test" node tests/browser/report.test.mjs

@@ -23,6 +23,7 @@ pub mod run;
 pub mod single;
 pub mod stats;
 pub mod sweep;
+pub mod view;
 
 pub use error::CaseError;
 pub use model::{

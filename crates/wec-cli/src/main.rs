@@ -56,6 +56,8 @@ enum Command {
     Plot(cmd::plot::PlotArgs),
     /// Sweep a case over sea states: power matrix, capture length, MAEP (shards, merge).
     Sweep(cmd::sweep::SweepArgs),
+    /// Run a case and write one self-contained HTML report: summary, interactive plots, 3-D view.
+    Report(cmd::report::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -89,6 +91,7 @@ fn main() -> ExitCode {
         Command::Convert(a) => cmd::convert::run(a),
         Command::Plot(a) => cmd::plot::run(a),
         Command::Sweep(a) => cmd::sweep::run(a),
+        Command::Report(a) => cmd::report::run(a),
     };
     match result {
         Ok(report) => match report.print(cli.json) {

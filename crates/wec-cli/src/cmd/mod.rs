@@ -8,6 +8,7 @@ pub mod freq;
 pub mod hydraulic;
 pub mod hydro;
 pub mod plot;
+pub mod report;
 pub mod run;
 pub mod sweep;
 pub mod time;

@@ -85,7 +85,7 @@ pub fn run(a: &RunArgs) -> Result<Report> {
 }
 
 /// The `time_domain` object of the JSON.
-fn time_json(case: &Case, tr: &TimeRun) -> Result<Map<String, Value>> {
+pub(crate) fn time_json(case: &Case, tr: &TimeRun) -> Result<Map<String, Value>> {
     let res = &tr.result;
     let harmonic_window = match case.sea {
         SeaState::Regular { .. } => Some(wec_case::run::harmonic_window(case, tr)?),
@@ -111,7 +111,7 @@ fn time_json(case: &Case, tr: &TimeRun) -> Result<Map<String, Value>> {
 
 /// The JSON contract: `{"bodies": {NAME: {"heave_amplitude", "heave_std", …}}, "ptos":
 /// {NAME: {"mean_power", "relative_amplitude", …}}, "analysis": "frequency"|"time", …}`.
-fn report(case: &Case, s: &Stats, extra: Map<String, Value>) -> Report {
+pub(crate) fn report(case: &Case, s: &Stats, extra: Map<String, Value>) -> Report {
     let asm = &case.system.assembly;
     let dofs = asm.dofs().to_vec();
     let mut bodies = Map::new();
