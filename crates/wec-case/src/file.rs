@@ -24,8 +24,8 @@ use wec_waves::{SeaState, SpectrumSpec};
 use crate::error::CaseError;
 use crate::hydraulic::{default_g_range, rename_fields, HydraulicParams, Machine};
 use crate::model::{
-    Case, Domain, DragTerm, EndStopSpec, HydroSource, PtoDef, PtoElements, PtoKind, PtoOptimize,
-    Radiation, TimeSettings,
+    Case, ControlSpec, Domain, DragTerm, EndStopSpec, HydroSource, PtoDef, PtoElements, PtoKind,
+    PtoOptimize, Radiation, TimeSettings,
 };
 
 type Result<T> = std::result::Result<T, CaseError>;
@@ -53,6 +53,32 @@ struct CaseToml {
     /// single run.
     #[allow(dead_code)]
     sweep: Option<toml::Value>,
+    control: Option<Spanned<ControlToml>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ControlToml {
+    kind: String,
+    max_force: Option<f64>,
+    max_stroke: Option<f64>,
+    max_velocity: Option<f64>,
+    harmonics: Option<usize>,
+    collocation: Option<usize>,
+    objective: Option<String>,
+    force_limit_on: Option<String>,
+    refine: Option<bool>,
+    drive_train: Option<DriveTrainToml>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct DriveTrainToml {
+    gear_ratio: Option<f64>,
+    torque_constant: Option<f64>,
+    winding_resistance: Option<f64>,
+    inertia: Option<f64>,
+    friction: Option<f64>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -600,6 +626,13 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
     })?;
     let mut system = MultiBody::new(assembly);
 
+    // Control (before the PTOs: with it, a PTO needs no damping).
+    let control = raw
+        .control
+        .as_ref()
+        .map(|c| control_spec(c.get_ref()).map_err(|m| cx.err(c, format!("[control]: {m}"))))
+        .transpose()?;
+
     // PTOs.
     let mut ptos = Vec::new();
     let mut pto_names: Vec<String> = Vec::new();
@@ -613,7 +646,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             return Err(e("a PTO with this name is already defined".into()));
         }
         pto_names.push(pv.name.clone());
-        let (mut def, damping, stiffness) = pto_def(pv).map_err(|x| e(x.to_string()))?;
+        let (mut def, damping, stiffness) =
+            pto_def(pv, control.is_some()).map_err(|x| e(x.to_string()))?;
         def.elements = pto_elements(pv).map_err(|x| e(x.to_string()))?;
         let mode =
             parse_mode(pv.mode.as_deref().unwrap_or("heave")).map_err(|x| e(x.to_string()))?;
@@ -696,6 +730,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         domain,
         coupling,
         sources: provenance,
+        control,
     };
     case.check().map_err(|err| {
         // Point at the PTO or the waves the message is about.
@@ -710,6 +745,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                     || msg.contains(&format!("PTOs '{}'", lp.name))
             })
             .map(|(_, (_, l))| *l)
+            .or_else(|| {
+                raw.control
+                    .as_ref()
+                    .filter(|_| msg.contains("[control]"))
+                    .map(|c| cx.line(c))
+            })
             .or_else(|| raw.waves.as_ref().map(|w| cx.line(w)));
         match line {
             Some(l) => cx.err_line(l, msg),
@@ -757,8 +798,80 @@ fn time_settings(
     Ok(ts)
 }
 
-/// The PTO's kind, coefficient choice and linear coefficients (C, K) from its table.
-fn pto_def(pv: &PtoToml) -> Result<(PtoDef, f64, f64)> {
+/// The `[control]` table: `kind = "optimal"`, its limits and settings, validated by the
+/// control's own checks ([`wec_freq::control::PtoLimits::validate`],
+/// [`wec_freq::control::DriveTrain::validate`]).
+fn control_spec(c: &ControlToml) -> Result<ControlSpec> {
+    use wec_freq::control::{ControlOptions, DriveTrain, Objective, PtoLimits};
+    if c.kind != "optimal" {
+        return Err(CaseError::Invalid(format!(
+            "kind = '{}' is not one of optimal",
+            c.kind
+        )));
+    }
+    let limits = PtoLimits {
+        max_force: c.max_force,
+        max_stroke: c.max_stroke,
+        max_velocity: c.max_velocity,
+    };
+    limits.validate()?;
+    let objective = match c.objective.as_deref() {
+        None | Some("mechanical") => Objective::Mechanical,
+        Some("electrical") => Objective::Electrical,
+        Some(o) => {
+            return Err(CaseError::Invalid(format!(
+                "objective = '{o}' is not one of mechanical, electrical"
+            )))
+        }
+    };
+    let force_limit_on_body = match c.force_limit_on.as_deref() {
+        None | Some("generator") => false,
+        Some("body") => true,
+        Some(o) => {
+            return Err(CaseError::Invalid(format!(
+                "force_limit_on = '{o}' is not one of generator, body"
+            )))
+        }
+    };
+    let drive_train = c
+        .drive_train
+        .as_ref()
+        .map(|d| -> Result<DriveTrain> {
+            let ideal = DriveTrain::ideal();
+            let dt = DriveTrain {
+                gear_ratio: d.gear_ratio.unwrap_or(ideal.gear_ratio),
+                torque_constant: d.torque_constant.unwrap_or(ideal.torque_constant),
+                winding_resistance: d.winding_resistance.unwrap_or(0.0),
+                inertia: d.inertia.unwrap_or(0.0),
+                friction: d.friction.unwrap_or(0.0),
+            };
+            dt.validate()
+                .map_err(|e| CaseError::Invalid(format!("drive_train: {e}")))?;
+            Ok(dt)
+        })
+        .transpose()?;
+    if objective == Objective::Electrical && drive_train.is_none() {
+        return Err(CaseError::Invalid(
+            "objective = \"electrical\" needs a drive_train (winding_resistance, torque_constant, gear_ratio)".into(),
+        ));
+    }
+    let options = ControlOptions {
+        harmonics: c.harmonics,
+        collocation: c.collocation,
+        limits,
+        drive_train,
+        objective,
+        force_limit_on_body,
+        refine: c.refine.unwrap_or(true),
+        ..ControlOptions::default()
+    };
+    options.validate()?;
+    Ok(ControlSpec { options })
+}
+
+/// The PTO's kind, coefficient choice and linear coefficients (C, K) from its table
+/// (`controlled`: the case has `[control]`, which sets the PTO's force).
+fn pto_def(pv: &PtoToml, controlled: bool) -> Result<(PtoDef, f64, f64)> {
     let kind = pv.kind.as_deref().unwrap_or("linear");
     let only = |allowed: &[&str]| -> Result<()> {
         let given = [
@@ -806,7 +919,7 @@ fn pto_def(pv: &PtoToml) -> Result<(PtoDef, f64, f64)> {
         "linear" => {
             only(&[])?;
             let optimize = linear_optimize()?;
-            if optimize.is_none() && pv.damping.is_none() {
+            if optimize.is_none() && pv.damping.is_none() && !controlled {
                 return Err(CaseError::Invalid(
                     "give damping [N s/m] or optimize = \"damping\"".into(),
                 ));

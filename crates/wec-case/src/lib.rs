@@ -10,11 +10,12 @@
 //!
 //! ```text
 //! file::load(path) | single::OneBody::case(..)   → Case (validated)
-//!   → run::run(&mut case, progress)              → Results { stats, time: Option<TimeRun> }
+//!   → run::run(&mut case, progress)              → Results { stats, time, control }
 //! ```
 
 #![warn(missing_docs)]
 
+pub mod control;
 pub mod error;
 pub mod file;
 pub mod hydraulic;
@@ -27,7 +28,7 @@ pub mod view;
 
 pub use error::CaseError;
 pub use model::{
-    Case, Domain, DragTerm, EndStopSpec, HydraulicSpec, HydroSource, PtoDef, PtoElements, PtoKind,
-    PtoOptimize, Radiation, TimeSettings,
+    Case, ControlSpec, Domain, DragTerm, EndStopSpec, HydraulicSpec, HydroSource, PtoDef,
+    PtoElements, PtoKind, PtoOptimize, Radiation, TimeSettings,
 };
 pub use run::{run, Results, Stats, TimeRun};

@@ -278,6 +278,19 @@ pub struct DragTerm {
     pub term: wec_freq::drag::QuadraticDrag,
 }
 
+/// Optimal control of every PTO (MODEL.md §12, issue 16): `[control] kind = "optimal"`.
+///
+/// The PTO forces are the solution of the pseudo-spectral QP of [`wec_freq::control`] over
+/// one repeat period of the sea (the regular wave's period, or `2π/Δω` of an irregular sea
+/// on a periodic grid, [`crate::control::periodic_components`]) under the limits; the PTOs'
+/// own damping and stiffness are replaced. In the time domain the optimal force is replayed
+/// open loop through the Cummins solver ([`wec_time::PrescribedForcePto`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ControlSpec {
+    /// The settings of the QP: limits, harmonics, collocation, drive train, objective.
+    pub options: wec_freq::control::ControlOptions,
+}
+
 /// A fully resolved, validated case.
 #[derive(Clone)]
 pub struct Case {
@@ -303,6 +316,8 @@ pub struct Case {
     pub coupling: bool,
     /// Provenance of the hydrodynamic sources (name → description).
     pub sources: BTreeMap<String, String>,
+    /// Optimal control of the PTOs (`[control]`), if any.
+    pub control: Option<ControlSpec>,
 }
 
 impl Case {
@@ -356,6 +371,9 @@ impl Case {
                 "[[drag]] with a hydraulic PTO is not supported in this version".into(),
             ));
         }
+        if self.control.is_some() {
+            self.check_control()?;
+        }
         let nonlinear: Vec<usize> = (0..self.ptos.len())
             .filter(|&p| self.ptos[p].kind != PtoKind::Linear)
             .collect();
@@ -371,6 +389,42 @@ impl Case {
                 return Err(CaseError::Invalid(format!(
                     "PTOs '{}' and '{}': a case may have one nonlinear (coulomb, latching or hydraulic) PTO; the others must be linear",
                     name, self.system.ptos[nonlinear[1]].name
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// With `[control]`: every PTO is a plain linear one (its law is the control's), no
+    /// `optimize`, no time-domain elements (the limits are the control's), at least one PTO.
+    fn check_control(&self) -> Result<(), CaseError> {
+        if self.ptos.is_empty() {
+            return Err(CaseError::Invalid(
+                "[control] kind = \"optimal\" needs at least one [[pto]]".into(),
+            ));
+        }
+        for (p, def) in self.ptos.iter().enumerate() {
+            let lp = &self.system.ptos[p];
+            let name = &lp.name;
+            if def.kind != PtoKind::Linear {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': kind = \"{}\" cannot be combined with [control] kind = \"optimal\" (the optimal control sets every PTO's force)",
+                    def.kind.name()
+                )));
+            }
+            if def.optimize.is_some() {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': optimize does not apply with [control] kind = \"optimal\" (the control replaces the PTO's damping and stiffness)"
+                )));
+            }
+            if def.elements.any() {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': max_force, declutch_within and stroke_limit do not apply with [control] kind = \"optimal\" (give max_force, max_stroke, max_velocity in [control])"
+                )));
+            }
+            if lp.damping != 0.0 || lp.stiffness != 0.0 {
+                return Err(CaseError::Invalid(format!(
+                    "PTO '{name}': damping and stiffness do not apply with [control] kind = \"optimal\" (the control replaces the PTO's law; a physical spring is a [[mooring]])"
                 )));
             }
         }

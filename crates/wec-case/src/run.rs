@@ -12,11 +12,13 @@ use wec_time::hydraulic::{
 };
 use wec_time::memory::MemoryDiagnostics;
 use wec_time::{
-    Averaging, CoulombPto, Declutched, EndStop, LinearPto, MemoryFunctions, Pto, PtoSet,
-    RadiationMethod, Saturated, Simulation, SimulationConfig, SimulationResult, WaveInput,
+    Averaging, CoulombPto, Declutched, EndStop, LinearPto, MemoryFunctions, PrescribedForcePto,
+    Pto, PtoSet, RadiationMethod, Saturated, Simulation, SimulationConfig, SimulationResult,
+    WaveInput,
 };
 use wec_waves::SeaState;
 
+use crate::control::{ControlOutcome, Replay};
 use crate::error::{CaseError, Context};
 use crate::model::{Case, Domain, PtoKind, PtoOptimize, Radiation, TimeSettings};
 use crate::stats::{first_harmonic, std_dev, window_mean};
@@ -370,35 +372,7 @@ pub fn simulate_shared(
             "a hydraulic PTO cannot yet be combined with linear PTOs or mooring dampers in one case (mooring springs are allowed)".into(),
         ));
     }
-    let averaging = match (ts.average_from(), hydraulic.is_some()) {
-        (Some(t), _) => Averaging::WholePeriodsAfter(t),
-        (None, true) => Averaging::From(0.0),
-        (None, false) => Averaging::Auto,
-    };
-    let config = SimulationConfig {
-        dt: ts.dt(),
-        duration: ts.duration(),
-        radiation: match ts.radiation() {
-            Radiation::Convolution => RadiationMethod::Convolution,
-            Radiation::StateSpace => RadiationMethod::StateSpace,
-        },
-        memory_window: ts.memory_window(),
-        ramp: (ts.ramp() > 0.0).then_some(ts.ramp()),
-        averaging,
-        // The hydraulic summary needs the state at the start of the averaging window.
-        record_every: if hydraulic.is_some() || elements {
-            1
-        } else {
-            ts.record_every()
-        },
-        additional_mass: case.extra_mass.clone(),
-        additional_stiffness: sys
-            .mooring_stiffness
-            .iter()
-            .any(|&x| x != 0.0)
-            .then(|| sys.mooring_stiffness.clone()),
-        ..SimulationConfig::default()
-    };
+    let config = sim_config(case, ts, hydraulic.is_some(), elements);
     let computed;
     let memory = match memory {
         Some(m) => m,
@@ -473,6 +447,138 @@ pub fn simulate_shared(
         mooring_damped,
         member_powers,
         end_stop_impacts,
+        drag_power,
+    })
+}
+
+/// The solver settings of a time-domain case: its step, duration, ramp, radiation model and
+/// window, averaging (a hydraulic PTO from t = 0), every step recorded when the PTOs run as
+/// a set of elements or hydraulically, the extra mass and the mooring springs.
+fn sim_config(case: &Case, ts: &TimeSettings, hydraulic: bool, elements: bool) -> SimulationConfig {
+    let sys = &case.system;
+    let averaging = match (ts.average_from(), hydraulic) {
+        (Some(t), _) => Averaging::WholePeriodsAfter(t),
+        (None, true) => Averaging::From(0.0),
+        (None, false) => Averaging::Auto,
+    };
+    SimulationConfig {
+        dt: ts.dt(),
+        duration: ts.duration(),
+        radiation: match ts.radiation() {
+            Radiation::Convolution => RadiationMethod::Convolution,
+            Radiation::StateSpace => RadiationMethod::StateSpace,
+        },
+        memory_window: ts.memory_window(),
+        ramp: (ts.ramp() > 0.0).then_some(ts.ramp()),
+        averaging,
+        // The hydraulic summary needs the state at the start of the averaging window.
+        record_every: if hydraulic || elements {
+            1
+        } else {
+            ts.record_every()
+        },
+        additional_mass: case.extra_mass.clone(),
+        additional_stiffness: sys
+            .mooring_stiffness
+            .iter()
+            .any(|&x| x != 0.0)
+            .then(|| sys.mooring_stiffness.clone()),
+        ..SimulationConfig::default()
+    }
+}
+
+/// Replay an optimal control in the time domain (3.52): each PTO's optimal force, played
+/// open loop along its direction ([`PrescribedForcePto`], ramped with the excitation), the
+/// mooring dampers and the drag force, in the periodic sea the control was solved for; each
+/// PTO's mean power from its own work integral. Sets `outcome.replay`.
+/// `memory`: the case's memory functions if already computed (a sweep shares them).
+pub fn simulate_control(
+    case: &Case,
+    outcome: &mut ControlOutcome,
+    memory: Option<&MemoryFunctions>,
+) -> Result<TimeRun> {
+    let Domain::Time(ts) = &case.domain else {
+        return Err(CaseError::Invalid("not a time-domain case".into()));
+    };
+    let sys = &case.system;
+    let asm = &sys.assembly;
+    let n = asm.n_dofs();
+    let config = sim_config(case, ts, false, true);
+    let computed;
+    let memory = match memory {
+        Some(m) => m,
+        None => {
+            computed =
+                MemoryFunctions::compute(asm, &config.memory).ctx(|| "memory functions".into())?;
+            &computed
+        }
+    };
+    let wave = WaveInput::Components(outcome.sea.clone());
+    let sim = Simulation::with_memory(asm, memory, &wave, &config)?;
+    let state_space = sim.state_space().map(|f| StateSpaceSummary {
+        order: f.order,
+        fit_error: f.fit_error,
+        stable: f.stable,
+        max_pole: f.max_pole,
+    });
+    let np = sys.ptos.len();
+    let mut set = PtoSet::new(n);
+    let s = &outcome.solution;
+    for (p, lp) in sys.ptos.iter().enumerate() {
+        let amps = vec![s.force.iter().map(|f| f[p]).collect()];
+        let pto = PrescribedForcePto::new(
+            n,
+            vec![outcome.directions[p].clone()],
+            s.omega.clone(),
+            amps,
+            config.ramp,
+        )?;
+        set.push(&lp.name, Box::new(pto))?;
+    }
+    if !case.drag.is_empty() {
+        let terms: Vec<_> = case.drag.iter().map(|d| d.term.clone()).collect();
+        set.push(
+            DRAG,
+            Box::new(wec_time::DragForce::new(asm, &terms, &wave, config.ramp)?),
+        )?;
+    }
+    let mooring_damped = sys.mooring_damping.iter().any(|&x| x != 0.0);
+    if mooring_damped {
+        set.push(
+            "moorings",
+            Box::new(LinearPto::new(
+                sys.mooring_damping.clone(),
+                DMatrix::zeros(n, n),
+            )?),
+        )?;
+    }
+    let r = sim
+        .run(&set)
+        .ctx(|| "time-domain replay of the optimal control".into())?;
+    let powers = set.mean_powers(&r)?;
+    let member_powers = powers[..np].to_vec();
+    let drag_power = set
+        .names()
+        .iter()
+        .position(|x| x == DRAG)
+        .map(|k| powers[k]);
+    let total: f64 = member_powers.iter().sum();
+    outcome.replay = Some(Replay {
+        mean_power_w: total,
+        frequency_domain_w: s.power_mechanical,
+        ratio: total / s.power_mechanical,
+    });
+    Ok(TimeRun {
+        result: r,
+        memory_window: sim.memory_window(),
+        memory_diagnostics: sim.memory_diagnostics().clone(),
+        state_space,
+        pto_description: set.describe(),
+        hydraulic: None,
+        settings: ts.clone(),
+        mooring_damped,
+        member_powers: Some(member_powers),
+        end_stop_impacts: vec![None; np],
         drag_power,
     })
 }
@@ -795,6 +901,8 @@ pub struct Results {
     pub stats: Stats,
     /// The time-domain run, for a time-domain case.
     pub time: Option<TimeRun>,
+    /// The optimal control, for a case with `[control]` (its replay set in the time domain).
+    pub control: Option<ControlOutcome>,
 }
 
 /// Choose the PTO coefficients and run the case in its domain.
@@ -808,17 +916,66 @@ pub fn run_shared(
     memory: Option<&MemoryFunctions>,
     progress: Option<Progress<'_>>,
 ) -> Result<Results> {
+    if case.control.is_some() {
+        let mut outcome = crate::control::solve(case)?;
+        return match &case.domain {
+            Domain::Frequency => Ok(Results {
+                stats: crate::control::stats(case, &outcome),
+                time: None,
+                control: Some(outcome),
+            }),
+            Domain::Time(_) => {
+                let tr = simulate_control(case, &mut outcome, memory)?;
+                let mut stats = time_stats(case, &tr)?;
+                for x in &mut stats.extra {
+                    x.kind = "optimal".into();
+                }
+                // As in the frequency domain: the largest |displacement| and |stroke| (over
+                // the averaging window) of the multi-harmonic motion.
+                let series = &tr.result.series;
+                let a0 = tr.result.summary.averaging_start;
+                let peak = |v: &[f64]| -> f64 {
+                    v.iter()
+                        .zip(&series.time)
+                        .filter(|(_, &t)| t >= a0 - 1e-9)
+                        .fold(0.0f64, |m, (x, _)| m.max(x.abs()))
+                };
+                for (i, a) in stats.amplitude.iter_mut().enumerate() {
+                    *a = peak(&series.position[i]);
+                }
+                for (p, a) in stats.stroke_amplitude.iter_mut().enumerate() {
+                    let d = &outcome.directions[p];
+                    let y: Vec<f64> = (0..series.time.len())
+                        .map(|j| {
+                            d.iter()
+                                .enumerate()
+                                .map(|(i, e)| e * series.position[i][j])
+                                .sum()
+                        })
+                        .collect();
+                    *a = peak(&y);
+                }
+                Ok(Results {
+                    stats,
+                    time: Some(tr),
+                    control: Some(outcome),
+                })
+            }
+        };
+    }
     choose_pto_coefficients(case)?;
     match &case.domain {
         Domain::Frequency => Ok(Results {
             stats: frequency(case)?,
             time: None,
+            control: None,
         }),
         Domain::Time(_) => {
             let tr = simulate_shared(case, memory, progress)?;
             Ok(Results {
                 stats: time_stats(case, &tr)?,
                 time: Some(tr),
+                control: None,
             })
         }
     }

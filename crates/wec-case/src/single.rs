@@ -137,6 +137,7 @@ impl OneBody {
             domain,
             coupling: true,
             sources,
+            control: None,
         };
         case.check()?;
         Ok(case)
@@ -176,6 +177,15 @@ pub fn set_extra_mass(case: &mut Case, mass: f64) -> Result<()> {
     m[(0, 0)] = mass;
     case.extra_mass = Some(m);
     Ok(())
+}
+
+/// Give the case optimal control of its PTO (`wec freq --control optimal`): the settings are
+/// validated ([`wec_freq::control::ControlOptions::validate`]) and the case checked again
+/// (a controlled PTO has no damping, stiffness or `optimize` of its own).
+pub fn set_control(case: &mut Case, spec: crate::model::ControlSpec) -> Result<()> {
+    spec.options.validate()?;
+    case.control = Some(spec);
+    case.check()
 }
 
 /// Choose the extra mass and the damping that maximise the power in the case's regular wave

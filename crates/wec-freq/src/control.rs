@@ -47,7 +47,8 @@
 //! primal infeasibility the constraint kinds are re-solved in subsets to name the smallest
 //! combination that cannot be met ([`FreqError::Infeasible`]).
 //!
-//! **For a CLI or case file** (issue 16's contract, not wired yet): `power` =
+//! **In the CLI and case files** (`wec freq --control optimal`, `[control]`, wired by
+//! `wec_case::control`): `power` =
 //! [`ControlSolution::power_mechanical`] (or `objective_w`), `displacement_amplitude` = the
 //! largest `displacement_max`, and `control: {kind: "optimal", objective_w, iterations,
 //! constraints_active: {force, stroke, velocity} (= `active`), force_max_n (= max of
@@ -89,7 +90,9 @@ pub struct PtoLimits {
 }
 
 impl PtoLimits {
-    fn validate(&self) -> Result<(), FreqError> {
+    /// Each given limit finite and > 0 (errors name the field: `max_force`, `max_stroke`,
+    /// `max_velocity`).
+    pub fn validate(&self) -> Result<(), FreqError> {
         for (name, v) in [
             ("max_force", self.max_force),
             ("max_stroke", self.max_stroke),
@@ -137,7 +140,9 @@ impl DriveTrain {
         self.winding_resistance / (self.gear_ratio * self.torque_constant).powi(2)
     }
 
-    fn validate(&self) -> Result<(), FreqError> {
+    /// `gear_ratio`, `torque_constant` finite and > 0; `winding_resistance`, `inertia`,
+    /// `friction` finite and ≥ 0 (errors name the field).
+    pub fn validate(&self) -> Result<(), FreqError> {
         let pos = |n: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -212,6 +217,47 @@ impl Default for ControlOptions {
         }
     }
 }
+
+impl ControlOptions {
+    /// The settings on their own: the limits and drive train ([`PtoLimits::validate`],
+    /// [`DriveTrain::validate`]), `harmonics` 1 to [`MAX_HARMONICS`], `collocation` 3 to
+    /// [`MAX_COLLOCATION`], a given `fundamental` finite and > 0. What depends on the sea and
+    /// the data (harmonics inside the data, collocation > 2K, memory) is checked by
+    /// [`ControlProblem::new`].
+    pub fn validate(&self) -> Result<(), FreqError> {
+        self.limits.validate()?;
+        if let Some(d) = &self.drive_train {
+            d.validate()?;
+        }
+        if let Some(w) = self.fundamental {
+            crate::require_positive("fundamental", w)?;
+        }
+        if let Some(k) = self.harmonics {
+            if k == 0 || k > MAX_HARMONICS {
+                return Err(out_of_range(
+                    "harmonics",
+                    k as f64,
+                    &format!("1 to {MAX_HARMONICS}"),
+                ));
+            }
+        }
+        if let Some(c) = self.collocation {
+            if !(3..=MAX_COLLOCATION).contains(&c) {
+                return Err(out_of_range(
+                    "collocation",
+                    c as f64,
+                    &format!("3 to {MAX_COLLOCATION} (more than 2 per harmonic)"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Largest number of harmonics K of a control problem.
+pub const MAX_HARMONICS: usize = 2000;
+/// Largest number of collocation points per period.
+pub const MAX_COLLOCATION: usize = 100_000;
 
 /// Which limits hold with equality somewhere over the period (to 10⁻⁵ relative).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -358,7 +404,7 @@ impl ControlProblem {
         options: &ControlOptions,
     ) -> Result<Self, FreqError> {
         device.validate()?;
-        options.limits.validate()?;
+        options.validate()?;
         let dt = options
             .drive_train
             .clone()
@@ -420,8 +466,12 @@ impl ControlProblem {
             None if sea.len() == 1 => 10.max(kmax_wave).min(k_data.max(kmax_wave)),
             None => kmax_wave,
         };
-        if nh == 0 || nh > 2000 {
-            return Err(out_of_range("harmonics", nh as f64, "1 to 2000"));
+        if nh == 0 || nh > MAX_HARMONICS {
+            return Err(out_of_range(
+                "harmonics",
+                nh as f64,
+                &format!("1 to {MAX_HARMONICS}"),
+            ));
         }
         if w0 < lo * (1.0 - 1e-9) || nh as f64 * w0 > hi * (1.0 + 1e-9) {
             return Err(FreqError::Invalid(format!(
@@ -430,13 +480,37 @@ impl ControlProblem {
             )));
         }
         let nc = options.collocation.unwrap_or((4 * nh).max(16));
-        if nc < 2 * nh + 1 || nc > 100_000 {
+        if nc < 2 * nh + 1 || nc > MAX_COLLOCATION {
             return Err(out_of_range(
                 "collocation",
                 nc as f64,
-                &format!("{} to 100000 (more than 2 per harmonic)", 2 * nh + 1),
+                &format!(
+                    "{} to {MAX_COLLOCATION} (more than 2 per harmonic)",
+                    2 * nh + 1
+                ),
             ));
         }
+        // The dense constraint rows (two per limit kind, PTO and collocation point, 2mK
+        // numbers each) and the fine grid's phase table (16 N_c × K complex numbers).
+        let kinds = [
+            options.limits.max_force,
+            options.limits.max_stroke,
+            options.limits.max_velocity,
+        ]
+        .iter()
+        .filter(|l| l.is_some())
+        .count() as u64;
+        let (nh64, nc64, m64) = (nh as u64, nc as u64, m as u64);
+        let bytes = (2 * kinds * m64 * nc64)
+            .saturating_mul(2 * m64 * nh64)
+            .saturating_mul(8 * 2)
+            .saturating_add((16 * nc64).saturating_mul(nh64).saturating_mul(16));
+        wec_waves::limits::check_memory(
+            "the optimal-control problem",
+            bytes,
+            &format!("{nh} harmonics, {nc} collocation points, {m} PTOs"),
+        )
+        .map_err(|e| FreqError::Invalid(e.to_string()))?;
         let fine_t = fine_times(w0, 16 * nc);
         // The device without PTO laws, plus the drive train.
         let mut dev = device.clone();

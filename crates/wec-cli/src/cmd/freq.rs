@@ -1,7 +1,7 @@
 //! `wec freq`: frequency-domain response and power of a heaving body (MODEL.md §2, §4). The
 //! flags build a one-body [`wec_case::Case`] that `wec_case` runs; this module formats.
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use clap::Args;
 use serde_json::json;
 use wec_case::single::{self, OneBodyOptimize};
@@ -64,10 +64,72 @@ pub struct FreqArgs {
     /// Optimise: `damping`, `damping,stiffness`, `radius,damping` or `extra-mass,damping`.
     #[arg(long, allow_hyphen_values = true)]
     pub optimize: Option<String>,
+    #[command(flatten)]
+    pub control: ControlArgs,
+}
+
+/// Optimal control of the PTO force (MODEL.md §12, `wec_freq::control`).
+#[derive(Args, Debug, Clone)]
+pub struct ControlArgs {
+    /// `optimal`: the PTO force that maximises the mean power under the limits (pseudo-spectral
+    /// QP over one wave period; an irregular sea on a periodic grid), instead of a linear law.
+    #[arg(long, value_enum)]
+    pub control: Option<ControlKind>,
+    /// Largest |PTO force| [N] (> 0), with `--control optimal`.
+    #[arg(long, requires = "control", allow_hyphen_values = true)]
+    pub max_force: Option<f64>,
+    /// Largest |stroke| [m] (> 0), with `--control optimal`.
+    #[arg(long, requires = "control", allow_hyphen_values = true)]
+    pub max_stroke: Option<f64>,
+    /// Largest |stroke velocity| [m/s] (> 0), with `--control optimal`.
+    #[arg(long, requires = "control", allow_hyphen_values = true)]
+    pub max_velocity: Option<f64>,
+    /// Number of harmonics K of the control (default: 10 for a regular wave, within the data).
+    #[arg(long, requires = "control")]
+    pub harmonics: Option<usize>,
+    /// Write one period of the optimal force, stroke, velocity and displacement as CSV.
+    #[arg(long, requires = "control")]
+    pub out: Option<std::path::PathBuf>,
+}
+
+/// Values of `--control`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControlKind {
+    /// Pseudo-spectral optimal control under force, stroke and velocity limits.
+    Optimal,
+}
+
+/// Library field names of the control settings and their flags.
+const CONTROL_FLAGS: [(&str, &str); 4] = [
+    ("max_force", "--max-force"),
+    ("max_stroke", "--max-stroke"),
+    ("max_velocity", "--max-velocity"),
+    ("harmonics", "--harmonics"),
+];
+
+impl ControlArgs {
+    /// The control of the flags, if `--control` is given.
+    pub fn spec(&self) -> Option<wec_case::ControlSpec> {
+        self.control?;
+        Some(wec_case::ControlSpec {
+            options: wec_freq::control::ControlOptions {
+                harmonics: self.harmonics,
+                limits: wec_freq::control::PtoLimits {
+                    max_force: self.max_force,
+                    max_stroke: self.max_stroke,
+                    max_velocity: self.max_velocity,
+                },
+                ..Default::default()
+            },
+        })
+    }
 }
 
 /// The one-body case of the flags, its coefficients chosen (the flags door of `wec freq`).
 pub fn case(a: &FreqArgs) -> Result<(wec_case::Case, single::OneBody)> {
+    if let Some(spec) = a.control.spec() {
+        return controlled_case(a, spec);
+    }
     let optimize = a.optimize.as_deref().map(parse_optimize).transpose()?;
     let stiffness = wec_waves::range::finite("--stiffness", a.pto.stiffness)?;
     let sea = a.waves.sea()?;
@@ -127,9 +189,41 @@ pub fn case(a: &FreqArgs) -> Result<(wec_case::Case, single::OneBody)> {
     Ok((case, body))
 }
 
+/// The one-body case of `--control optimal`: the PTO without a law of its own.
+fn controlled_case(
+    a: &FreqArgs,
+    spec: wec_case::ControlSpec,
+) -> Result<(wec_case::Case, single::OneBody)> {
+    for (given, flag) in [
+        (a.optimize.is_some(), "--optimize"),
+        (a.pto.damping.is_some(), "--damping"),
+        (a.pto.damping_star.is_some(), "--damping-star"),
+        (a.pto.stiffness != 0.0, "--stiffness"),
+    ] {
+        if given {
+            bail!("{flag} does not apply with --control optimal (the optimal control sets the PTO force)");
+        }
+    }
+    let sea = a.waves.sea()?;
+    let body = a.body.build(None)?;
+    let def = PtoDef {
+        kind: PtoKind::Linear,
+        ..Default::default()
+    };
+    let mut case = body
+        .case(def, 0.0, 0.0, sea, Domain::Frequency)
+        .map_err(|e| flag_names(e, &FLAGS))?;
+    single::set_extra_mass(&mut case, a.extra_mass).map_err(|e| flag_names(e, &FLAGS))?;
+    single::set_control(&mut case, spec).map_err(|e| flag_names(e, &CONTROL_FLAGS))?;
+    Ok((case, body))
+}
+
 /// Run `wec freq`.
 pub fn run(a: &FreqArgs) -> Result<Report> {
-    let (case, body) = case(a)?;
+    let (mut case, body) = case(a)?;
+    if case.control.is_some() {
+        return optimal(a, &mut case, &body);
+    }
     if case.sea.is_regular() {
         regular(a, &case, &body)
     } else {
@@ -191,6 +285,107 @@ fn regular(a: &FreqArgs, case: &wec_case::Case, body: &single::OneBody) -> Resul
         }),
         text,
     ))
+}
+
+/// `--control optimal`: the case's optimal control, run by `wec_case::run` as a case file's.
+fn optimal(a: &FreqArgs, case: &mut wec_case::Case, body: &single::OneBody) -> Result<Report> {
+    let res = wec_case::run(case, None).map_err(|e| flag_names(e, &CONTROL_FLAGS))?;
+    let o = res
+        .control
+        .as_ref()
+        .expect("a controlled case has a control outcome");
+    let s = &o.solution;
+    let power = res.stats.power[0];
+    let x = res.stats.amplitude[0];
+    let flux = wec_case::run::wave_power(case);
+    let c = wec_case::control::json(case, o);
+    let active: Vec<&str> = [
+        (s.active.force, "force"),
+        (s.active.stroke, "stroke"),
+        (s.active.velocity, "velocity"),
+    ]
+    .iter()
+    .filter(|(b, _)| *b)
+    .map(|(_, n)| *n)
+    .collect();
+    let mut text = format!(
+        "optimal control over T = {:.4} s ({} harmonics, {} collocation points, {} iterations)\n\
+         P = {power:.6e} W (unconstrained optimum {}), largest |X| = {x:.6} m, largest |force| = {:.6e} N\n\
+         active limits: {}\n\
+         wave power = {flux:.6e} W/m, capture width = {:.4} m\n",
+        o.period(),
+        o.harmonics,
+        o.collocation,
+        s.iterations,
+        o.unconstrained_w
+            .map(|p| format!("{p:.6e} W"))
+            .unwrap_or("n/a".into()),
+        s.force_max.first().copied().unwrap_or(0.0),
+        if active.is_empty() {
+            "none".to_string()
+        } else {
+            active.join(", ")
+        },
+        power / flux,
+    );
+    if let Some(path) = &a.control.out {
+        let bytes = control_csv(case, o);
+        crate::util::write_atomic(path, &bytes)
+            .with_context(|| format!("--out {}", path.display()))?;
+        text.push_str(&format!(
+            "one period of the optimal control written to {}\n",
+            path.display()
+        ));
+    }
+    let mut json = json!({
+        "radius": body.radius(),
+        "power": power,
+        "displacement_amplitude": x,
+        "displacement_std": res.stats.std[0],
+        "stroke_max": res.stats.stroke_amplitude[0],
+        "power_max": o.unconstrained_w,
+        "capture_width": power / flux,
+        "wave_power_per_metre": flux,
+        "control": c,
+        "out": a.control.out.as_ref().map(|p| p.display().to_string()),
+        "inputs": {"body": body.describe(), "waves": a.waves.describe()},
+    });
+    if let (
+        serde_json::Value::Object(m),
+        SeaState::Regular {
+            omega, amplitude, ..
+        },
+    ) = (&mut json, &case.sea)
+    {
+        m.insert("period".into(), json!(std::f64::consts::TAU / omega));
+        m.insert("omega".into(), json!(omega));
+        m.insert("amplitude".into(), json!(amplitude));
+    }
+    if let (serde_json::Value::Object(m), SeaState::Irregular { spectrum, .. }) =
+        (&mut json, &case.sea)
+    {
+        m.insert("spectrum".into(), json!(spectrum.describe()));
+        m.insert("components".into(), json!(o.sea.len()));
+    }
+    let mut r = Report::new(json, text);
+    for w in &o.warnings {
+        r.warn(w.clone());
+    }
+    Ok(r)
+}
+
+/// One period of an optimal control as CSV (header line, then one row per time).
+pub fn control_csv(case: &wec_case::Case, o: &wec_case::control::ControlOutcome) -> Vec<u8> {
+    let (names, cols) = o.series(case, o.default_points());
+    let mut s = names.join(",");
+    s.push('\n');
+    let rows = cols.first().map_or(0, |c| c.len());
+    for j in 0..rows {
+        let row: Vec<String> = cols.iter().map(|c| format!("{:e}", c[j])).collect();
+        s.push_str(&row.join(","));
+        s.push('\n');
+    }
+    s.into_bytes()
 }
 
 fn irregular(a: &FreqArgs, case: &wec_case::Case, body: &single::OneBody) -> Result<Report> {

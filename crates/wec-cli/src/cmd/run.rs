@@ -33,6 +33,11 @@ pub struct RunArgs {
     /// domain (the time settings are then unused); `time` needs them in the case.
     #[arg(long, value_enum)]
     pub domain: Option<DomainArg>,
+    /// With `[control]`: write one period of the optimal PTO forces, strokes, velocities and
+    /// DOF displacements as CSV (the time-domain series of a time-domain case go to
+    /// `[analysis] csv`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// Values of `--domain`.
@@ -62,6 +67,12 @@ pub fn run(a: &RunArgs) -> Result<Report> {
         ),
         _ => {}
     }
+    if a.out.is_some() && case.control.is_none() {
+        anyhow::bail!(
+            "--out applies to a case with [control] (one period of the optimal control); {} has none (time-domain series go to [analysis] csv)",
+            a.case.display()
+        );
+    }
     let results = wec_case::run(&mut case, None)?;
     if let (Some(tr), Domain::Time(ts)) = (&results.time, &case.domain) {
         if let Some(path) = ts.csv() {
@@ -71,11 +82,49 @@ pub fn run(a: &RunArgs) -> Result<Report> {
                 .with_context(|| format!("writing {}", path.display()))?;
         }
     }
-    let extra = match &results.time {
+    let mut extra = match &results.time {
         None => Map::new(),
         Some(tr) => time_json(&case, tr)?,
     };
+    if let Some(o) = &results.control {
+        if let Some(path) = &a.out {
+            crate::util::write_atomic(path, &super::freq::control_csv(&case, o))
+                .with_context(|| format!("--out {}", path.display()))?;
+        }
+        let mut c = wec_case::control::json(&case, o);
+        if let Value::Object(m) = &mut c {
+            m.insert(
+                "out".into(),
+                json!(a.out.as_ref().map(|p| p.display().to_string())),
+            );
+        }
+        extra.insert("control".into(), c);
+    }
     let mut r = report(&case, &results.stats, extra);
+    if let Some(o) = &results.control {
+        for w in &o.warnings {
+            r.warn(w.clone());
+        }
+        let s = &o.solution;
+        r.text.push_str(&format!(
+            "  optimal control over T = {:.4} s ({} harmonics): objective {:.6e} W (unconstrained {}), largest |force| {:.6e} N, largest |stroke| {:.6} m, active limits: force {}, stroke {}, velocity {}\n",
+            o.period(),
+            o.harmonics,
+            s.objective_w,
+            o.unconstrained_w.map(|p| format!("{p:.6e} W")).unwrap_or("n/a".into()),
+            s.force_max.iter().copied().fold(0.0f64, f64::max),
+            s.stroke_max.iter().copied().fold(0.0f64, f64::max),
+            s.active.force,
+            s.active.stroke,
+            s.active.velocity,
+        ));
+        if let Some(rp) = &o.replay {
+            r.text.push_str(&format!(
+                "  time-domain replay of the optimal force: {:.6e} W ({:.4} of the frequency domain's {:.6e} W)\n",
+                rp.mean_power_w, rp.ratio, rp.frequency_domain_w
+            ));
+        }
+    }
     if let Some(tr) = &results.time {
         for w in &tr.result.warnings {
             r.warn(w.message.clone());

@@ -1,0 +1,344 @@
+//! Optimal control in a case (issue 16; MODEL.md §12 on §2, §6): `[control] kind =
+//! "optimal"` in a case file or `wec freq --control optimal`, solved by the pseudo-spectral QP
+//! of [`wec_freq::control`] and, in the time domain, replayed open loop through the Cummins
+//! solver (3.52) with [`wec_time::PrescribedForcePto`].
+//!
+//! **The sea over one repeat period.** A regular wave is periodic with its own period. An
+//! irregular sea is periodic only when every component sits on a multiple `k Δω` of the
+//! spacing; the chapter's grid `0.1√6 + i·0.01` rad/s deliberately is not. Such a sea is
+//! re-discretised ([`periodic_components`]): the same spectrum, spacing, seed and heading on
+//! `ω_k = k Δω` for the `k` whose frequency lies in the band `[ω_0 − Δω/2, ω_N−1 + Δω/2]`,
+//! repeat period `2π/Δω`, with a warning. The frequency-domain and time-domain results of an
+//! optimal-control case are both for that sea.
+//!
+//! **Results** ([`ControlOutcome`], [`stats`]): per DOF the largest |displacement| over the
+//! period (the "amplitude" of a clipped, multi-harmonic motion) and the RMS; per PTO the mean
+//! power `−½ Σ_k Re(U_kᴴ iω_k Y_k)` (3.29) and the largest |stroke|.
+
+use num_complex::Complex64;
+use serde::Serialize;
+use wec_freq::control::{solve_with_drag, ControlProblem, ControlSolution};
+use wec_hydro::Hydrodynamics;
+use wec_waves::components::{discretise, Discretisation, WaveComponents};
+use wec_waves::SeaState;
+
+use crate::error::{CaseError, Context};
+use crate::model::Case;
+use crate::run::{PtoExtra, Stats};
+
+type Result<T> = std::result::Result<T, CaseError>;
+
+/// Fixed-point tolerance of the drag linearisation around the optimal motion (relative change
+/// of the equivalent damping).
+pub const DRAG_TOLERANCE: f64 = 1e-6;
+/// Iteration cap of the drag linearisation.
+pub const DRAG_MAX_ITERATIONS: usize = 200;
+
+/// The time-domain replay of an optimal control: the open-loop force through the Cummins
+/// solver with radiation memory, against the frequency-domain mean power.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Replay {
+    /// Mean power absorbed by the PTOs in the time domain (sum over the PTOs) \[W\].
+    pub mean_power_w: f64,
+    /// The frequency-domain mean mechanical power of the same control \[W\].
+    pub frequency_domain_w: f64,
+    /// `mean_power_w / frequency_domain_w`.
+    pub ratio: f64,
+}
+
+/// A solved optimal control of a case.
+#[derive(Clone, Debug)]
+pub struct ControlOutcome {
+    /// The periodic control and the motion it produces.
+    pub solution: ControlSolution,
+    /// Per PTO its direction `e_p` over the case's DOFs.
+    pub directions: Vec<Vec<f64>>,
+    /// The periodic sea the control was solved for ([`periodic_components`]).
+    pub sea: WaveComponents,
+    /// Number of harmonics K.
+    pub harmonics: usize,
+    /// Collocation points per period.
+    pub collocation: usize,
+    /// The unconstrained optimum of the objective (closed form; `None` with drag) \[W\].
+    pub unconstrained_w: Option<f64>,
+    /// Per PTO its mean mechanical power (3.29) \[W\].
+    pub pto_power: Vec<f64>,
+    /// Per drag term its equivalent linear damping `B_eq` \[kg/s\] (with `[[drag]]`).
+    pub drag_equivalent_damping: Option<Vec<f64>>,
+    /// Mean power the linearised drag takes from the bodies \[W\] (with `[[drag]]`).
+    pub drag_power: Option<f64>,
+    /// Set-up warnings (re-discretised sea, clipped BEM damping).
+    pub warnings: Vec<String>,
+    /// The time-domain replay, for a time-domain case.
+    pub replay: Option<Replay>,
+}
+
+impl ControlOutcome {
+    /// Period of the control `2π/ω₀` \[s\].
+    pub fn period(&self) -> f64 {
+        self.solution.period()
+    }
+
+    /// One period of the optimal signals on `points` equally spaced times `t_j = jT/points`:
+    /// column names and columns (`time`, then per PTO `NAME.force`, `NAME.stroke`,
+    /// `NAME.velocity`, then per DOF `LABEL.displacement`) [s, N, m, m/s, m or rad].
+    pub fn series(&self, case: &Case, points: usize) -> (Vec<String>, Vec<Vec<f64>>) {
+        let t_end = self.period();
+        let t: Vec<f64> = (0..points)
+            .map(|j| t_end * j as f64 / points as f64)
+            .collect();
+        let s = &self.solution;
+        let force = s.force_series(&t);
+        let stroke = s.stroke_series(&t);
+        let vel_amp: Vec<_> = s
+            .stroke
+            .iter()
+            .zip(&s.omega)
+            .map(|(y, &w)| y * Complex64::new(0.0, w))
+            .collect();
+        let vel_sol = ControlSolution {
+            stroke: vel_amp,
+            ..s.clone()
+        };
+        let velocity = vel_sol.stroke_series(&t);
+        let disp = s.displacement_series(&t);
+        let mut names = vec!["time".to_string()];
+        let mut cols = vec![t];
+        for (p, lp) in case.system.ptos.iter().enumerate() {
+            names.push(format!("{}.force", lp.name));
+            cols.push(force[p].clone());
+            names.push(format!("{}.stroke", lp.name));
+            cols.push(stroke[p].clone());
+            names.push(format!("{}.velocity", lp.name));
+            cols.push(velocity[p].clone());
+        }
+        for (i, label) in case.system.assembly.dof_labels().iter().enumerate() {
+            names.push(format!("{label}.displacement"));
+            cols.push(disp[i].clone());
+        }
+        (names, cols)
+    }
+
+    /// Default number of points of [`ControlOutcome::series`]: 32 per highest harmonic, at
+    /// least 256.
+    pub fn default_points(&self) -> usize {
+        (32 * self.harmonics).max(256)
+    }
+}
+
+/// The sea of a case as a periodic set of components (module docs): a regular wave as it is;
+/// an irregular sea as it is if every component is a multiple of its spacing, else
+/// re-discretised on `k Δω` with a note saying so.
+pub fn periodic_components(sea: &SeaState) -> Result<(WaveComponents, Option<String>)> {
+    match sea {
+        SeaState::Regular { .. } => Ok((sea.components(), None)),
+        SeaState::Irregular {
+            spectrum,
+            discretisation: d,
+            seed,
+            components,
+        } => {
+            let dw = d.delta_omega;
+            let periodic = components.omega.iter().all(|&w| {
+                let r = w / dw;
+                r.round() >= 1.0 && (r - r.round()).abs() <= 1e-6 * r.max(1.0)
+            });
+            if periodic {
+                return Ok((components.clone(), None));
+            }
+            let k_lo = ((d.omega_min() / dw) - 1e-9).ceil().max(1.0);
+            let k_hi = ((d.omega_max() / dw) + 1e-9).floor();
+            if k_hi < k_lo {
+                return Err(CaseError::Invalid(format!(
+                    "[control]: the sea's band {:.6} to {:.6} rad/s holds no multiple of its spacing {dw} rad/s: optimal control needs a periodic sea",
+                    d.omega_min(),
+                    d.omega_max()
+                )));
+            }
+            let count = (k_hi - k_lo) as usize + 1;
+            let grid = Discretisation::new(k_lo * dw, dw, count)?;
+            let c = discretise(spectrum.as_ref(), &grid, *seed).with_heading(components.heading);
+            c.validate()?;
+            let note = format!(
+                "optimal control: the sea was re-discretised on the periodic grid omega = k x {dw} rad/s, k = {k_lo} to {k_hi} ({count} components, same spectrum and seed; repeat period {:.4} s)",
+                std::f64::consts::TAU / dw
+            );
+            Ok((c, Some(note)))
+        }
+    }
+}
+
+/// Solve the optimal control of `case` (which must have [`Case::control`]), in the frequency
+/// domain; with `[[drag]]` by equivalent linearisation around the optimal motion
+/// ([`solve_with_drag`], drag on the body velocity only). Infeasible limits are an error
+/// naming them (`FreqError::Infeasible`).
+pub fn solve(case: &Case) -> Result<ControlOutcome> {
+    let Some(spec) = &case.control else {
+        return Err(CaseError::Invalid("the case has no [control]".into()));
+    };
+    let (sea, note) = periodic_components(&case.sea)?;
+    let dev = crate::run::device(case);
+    let opts = spec.options.clone();
+    let mut warnings: Vec<String> = note.into_iter().collect();
+    let directions: Vec<Vec<f64>> = case
+        .system
+        .ptos
+        .iter()
+        .map(|p| p.direction.iter().copied().collect())
+        .collect();
+    let (solution, unconstrained_w, harmonics, collocation, drag) = if case.drag.is_empty() {
+        let pr = ControlProblem::new(&dev, &sea, &opts).ctx(|| "optimal control".into())?;
+        warnings.extend(pr.warnings().iter().cloned());
+        let s = pr.solve().ctx(|| "optimal control".into())?;
+        (
+            s,
+            Some(pr.unconstrained_power()),
+            pr.harmonics(),
+            pr.collocation(),
+            None,
+        )
+    } else {
+        let terms: Vec<_> = case.drag.iter().map(|d| d.term.clone()).collect();
+        let dc = solve_with_drag(
+            &dev,
+            &sea,
+            &opts,
+            &terms,
+            DRAG_TOLERANCE,
+            DRAG_MAX_ITERATIONS,
+        )
+        .map_err(|e| {
+            CaseError::Invalid(
+                e.to_string()
+                    .replace("DragSpec::without_wave_velocity", "wave_velocity = false"),
+            )
+        })
+        .ctx(|| "optimal control with [[drag]]".into())?;
+        let nh = dc.solution.omega.len();
+        let nc = opts.collocation.unwrap_or((4 * nh).max(16));
+        // Mean power the equivalent dampers take: Σ_k ½ B_eq ω_k² |L X_k,dof|².
+        let mut p_drag = 0.0;
+        for (t, &b) in terms.iter().zip(&dc.equivalent_damping) {
+            for (x, &w) in dc.solution.displacement.iter().zip(&dc.solution.omega) {
+                p_drag += 0.5 * b * (w * t.lever() * x[t.dof()].norm()).powi(2);
+            }
+        }
+        (
+            dc.solution,
+            None,
+            nh,
+            nc,
+            Some((dc.equivalent_damping, p_drag)),
+        )
+    };
+    let m = directions.len();
+    let pto_power: Vec<f64> = (0..m)
+        .map(|p| {
+            solution
+                .force
+                .iter()
+                .zip(&solution.stroke)
+                .zip(&solution.omega)
+                .map(|((u, y), &w)| -0.5 * (u[p].conj() * Complex64::new(0.0, w) * y[p]).re)
+                .sum()
+        })
+        .collect();
+    let (drag_equivalent_damping, drag_power) = match drag {
+        Some((b, p)) => (Some(b), Some(p)),
+        None => (None, None),
+    };
+    Ok(ControlOutcome {
+        solution,
+        directions,
+        sea,
+        harmonics,
+        collocation,
+        unconstrained_w,
+        pto_power,
+        drag_equivalent_damping,
+        drag_power,
+        warnings,
+        replay: None,
+    })
+}
+
+/// The frequency-domain statistics of an optimal control (module docs): amplitude = largest
+/// |displacement| over the period, std = RMS `√(½Σ_k|X_k|²)`, phase of the harmonic of a
+/// regular wave, per-PTO mean power and largest |stroke|.
+pub fn stats(case: &Case, o: &ControlOutcome) -> Stats {
+    let s = &o.solution;
+    let n = case.system.assembly.n_dofs();
+    let np = o.directions.len();
+    let rms = |amps: Vec<f64>| -> f64 { amps.iter().map(|a| 0.5 * a * a).sum::<f64>().sqrt() };
+    let std: Vec<f64> = (0..n)
+        .map(|i| rms(s.displacement.iter().map(|x| x[i].norm()).collect()))
+        .collect();
+    let stroke_std: Vec<f64> = (0..np)
+        .map(|p| rms(s.stroke.iter().map(|y| y[p].norm()).collect()))
+        .collect();
+    let phase_deg = match &case.sea {
+        SeaState::Regular { omega, .. } => {
+            let k = ((omega / s.fundamental).round() as usize).max(1) - 1;
+            (0..n)
+                .map(|i| s.displacement.get(k).map(|x| x[i].arg().to_degrees()))
+                .collect()
+        }
+        SeaState::Irregular { .. } => vec![None; n],
+    };
+    Stats {
+        amplitude: s.displacement_max.clone(),
+        std,
+        phase_deg,
+        power: o.pto_power.clone(),
+        stroke_amplitude: s.stroke_max.clone(),
+        stroke_std,
+        extra: vec![
+            PtoExtra {
+                kind: "optimal".into(),
+                ..Default::default()
+            };
+            np
+        ],
+        drag_power: o.drag_power,
+    }
+}
+
+/// The `control` object of the JSON outputs (`wec run`, `wec freq --control optimal`): `kind`,
+/// `objective`, `objective_w`, `power_mechanical_w`, `power_electrical_w`, `unconstrained_w`,
+/// `iterations`, `constraints_active: {force, stroke, velocity}`, `force_max_n`,
+/// `stroke_max_m`, `velocity_max_m_s`, the limits, `period_s`, `harmonics`, `collocation`
+/// and `replay` (time domain). Deterministic (no wall times).
+pub fn json(case: &Case, o: &ControlOutcome) -> serde_json::Value {
+    let s = &o.solution;
+    let opts = case.control.as_ref().map(|c| &c.options);
+    let lim = opts.map(|c| c.limits.clone()).unwrap_or_default();
+    let maxv = |v: &[f64]| v.iter().copied().fold(0.0f64, f64::max);
+    serde_json::json!({
+        "kind": "optimal",
+        "objective": match opts.map(|c| c.objective) {
+            Some(wec_freq::control::Objective::Electrical) => "electrical",
+            _ => "mechanical",
+        },
+        "objective_w": s.objective_w,
+        "power_mechanical_w": s.power_mechanical,
+        "power_electrical_w": s.power_electrical,
+        "unconstrained_w": o.unconstrained_w,
+        "iterations": s.iterations,
+        "constraints_active": {
+            "force": s.active.force,
+            "stroke": s.active.stroke,
+            "velocity": s.active.velocity,
+        },
+        "force_max_n": maxv(&s.force_max),
+        "stroke_max_m": maxv(&s.stroke_max),
+        "velocity_max_m_s": maxv(&s.velocity_max),
+        "max_force": lim.max_force,
+        "max_stroke": lim.max_stroke,
+        "max_velocity": lim.max_velocity,
+        "period_s": o.period(),
+        "harmonics": o.harmonics,
+        "collocation": o.collocation,
+        "drag_equivalent_damping": o.drag_equivalent_damping,
+        "replay": o.replay,
+    })
+}
