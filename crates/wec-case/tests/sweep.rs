@@ -305,3 +305,106 @@ fn bad_tables_are_refused_naming_the_row() {
     .to_string();
     assert!(e.contains("every bin is empty"), "{e}");
 }
+
+/// MAEP and capture length against MHKiT 1.1.2 (`mhkit.wave.performance`), computed once on
+/// these powers, fluxes and weights (six RM3 cells of the PacWave clusters) with
+///
+/// ```text
+/// python -m venv v && v/bin/pip install mhkit statsmodels scikit-learn
+/// L = performance.capture_length(P, J, to_pandas=False)
+/// maep_Wh = performance.mean_annual_energy_production_matrix(L, J, f)   # = 8766 Σ L J f
+/// ```
+///
+/// giving the numbers below (MAEP in Wh; ours in kWh).
+#[test]
+fn maep_and_capture_length_agree_with_mhkit() {
+    let p = [
+        36635.38992918358,
+        217214.88370356045,
+        77844.27317396237,
+        1434857.04575868,
+        133227.05375908437,
+        702476.8217873661,
+    ];
+    let j = [
+        6142.497927767131,
+        36892.778430380546,
+        12897.342174547857,
+        331597.9995535779,
+        32325.399203564582,
+        116897.8796816795,
+    ];
+    let f = [
+        0.31902154161631624,
+        0.19086722163183883,
+        0.2818395287812648,
+        0.02747881010455502,
+        0.08696723038554037,
+        0.09382566748048475,
+    ];
+    let mhkit_l = [
+        5.964249456816824,
+        5.8877344820602575,
+        6.035683330755033,
+        4.327098015339031,
+        4.121435683442177,
+        6.00932047441969,
+    ];
+    let mhkit_maep_wh = 1683170021.8624144;
+    let case = parse(&case_path(), &rm3_fd(BASE_WAVES)).unwrap();
+    let sweep = Sweep::new(&case, &SweepOptions::default()).unwrap();
+    let table = SeaStateTable::grid(
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        &[6.0, 7.0, 8.0, 9.0, 10.0, 11.0],
+        true,
+        true,
+        Some(&f),
+        None,
+    )
+    .unwrap();
+    let cells: Vec<_> = table
+        .cells
+        .iter()
+        .map(|c| {
+            let mut r = sweep.run_cell(c);
+            r.mean_power = Some(p[c.index]);
+            r.energy_flux = j[c.index];
+            r.capture_length = Some(p[c.index] / j[c.index]);
+            r
+        })
+        .collect();
+    for (c, l) in cells.iter().zip(mhkit_l) {
+        assert_eq!(c.capture_length, Some(l));
+    }
+    let r = SweepResult::assemble(sweep.meta(&table, None), cells);
+    let maep = r.maep_kwh.unwrap();
+    // MHKiT sums L·J·f, we sum P·f: equal to rounding (1e-15 relative a term).
+    assert!(
+        (maep * 1000.0 / mhkit_maep_wh - 1.0).abs() < 1e-13,
+        "{maep} kWh vs MHKiT {mhkit_maep_wh} Wh"
+    );
+}
+
+/// The energy flux J of a sweep cell's spectrum, Bretschneider Hs = 2.5 m, Tp = 10 s,
+/// ρ = 1025 kg/m³, g = 9.81 m/s², at h = 67.7 m (PacWave) and in deep water, against
+///
+/// - an independent quadrature (scipy: `quad` of c_g S over 0.05–40 rad/s to 1e-12, k from
+///   `brentq` to 1e-15): 27329.324522 W/m at 67.7 m; deep water in closed form
+///   ρ g² Te Hs²/(64π), Te = Γ(5/4)(4/5)^{1/4} Tp: 26284.857766 W/m;
+/// - MHKiT 1.1.2 `resource.energy_flux(pierson_moskowitz_spectrum(f, 10, 2.5), h, deep, 1025,
+///   9.81)` on f = 1e-4 … 5 Hz by 1e-4 Hz: 27329.324453 W/m (`deep=False`, h = 67.7) and
+///   26284.857668 W/m (`deep=True`). (Ending the grid at 1 Hz instead loses the f⁻⁵ tail and
+///   gives 1.2e-5 less.)
+#[test]
+fn energy_flux_agrees_with_an_independent_quadrature_and_mhkit() {
+    use wec_waves::spectrum::{wave_power_per_metre, Bretschneider};
+    use wec_waves::Depth;
+    let s = Bretschneider::new(2.5, 10.0).unwrap();
+    let finite = wave_power_per_metre(&s, Depth::Finite(67.7), 1025.0, 9.81);
+    let deep = wave_power_per_metre(&s, Depth::Infinite, 1025.0, 9.81);
+    // Tolerances: the quadratures' and MHKiT's Riemann sum (~4e-9 between its grids).
+    assert!((finite / 27329.324522 - 1.0).abs() < 1e-8, "{finite}");
+    assert!((finite / 27329.324453 - 1.0).abs() < 1e-8, "{finite}");
+    assert!((deep / 26284.857766 - 1.0).abs() < 1e-9, "{deep}");
+    assert!((deep / 26284.857668 - 1.0).abs() < 1e-8, "{deep}");
+}

@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod figures;
+mod heatmap;
 mod plot;
 mod report;
 mod util;

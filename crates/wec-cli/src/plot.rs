@@ -46,7 +46,7 @@ pub const COARSE_POINTS: usize = 25;
 const SUPERSAMPLE: u32 = 3;
 
 /// Register the embedded font under the family name used by every plot (idempotent).
-fn ensure_font() {
+pub(crate) fn ensure_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The bytes are a valid TTF shipped with the crate; failure would be a build defect.
@@ -726,17 +726,17 @@ pub fn fmt_fixed(v: f64, decimals: usize) -> String {
 
 /// Tick positions and labels of one axis.
 #[derive(Clone, Debug, PartialEq)]
-struct Ticks {
+pub(crate) struct Ticks {
     /// Positions (in scale space).
-    at: Vec<f64>,
+    pub(crate) at: Vec<f64>,
     /// Labels.
-    labels: Vec<String>,
+    pub(crate) labels: Vec<String>,
     /// A power of ten moved into the axis label (`Some(6)`: values are ×10⁶).
-    exponent: Option<i32>,
+    pub(crate) exponent: Option<i32>,
 }
 
 /// Ticks on 1–2–5 steps over `[lo, hi]`, about `target` of them.
-fn linear_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
+pub(crate) fn linear_ticks(lo: f64, hi: f64, target: usize) -> Ticks {
     let range = (hi - lo).abs().max(1e-300);
     let raw = range / target.max(2) as f64;
     let mag = 10f64.powf(raw.log10().floor());
@@ -895,7 +895,7 @@ fn ipt(p: (f64, f64)) -> (i32, i32) {
     (p.0.round() as i32, p.1.round() as i32)
 }
 
-fn text_style(size: f64, c: RGBColor, h: HPos, v: VPos) -> TextStyle<'static> {
+pub(crate) fn text_style(size: f64, c: RGBColor, h: HPos, v: VPos) -> TextStyle<'static> {
     TextStyle {
         font: (FAMILY, size).into_font(),
         color: c.to_backend_color(),
@@ -903,7 +903,7 @@ fn text_style(size: f64, c: RGBColor, h: HPos, v: VPos) -> TextStyle<'static> {
     }
 }
 
-fn text_size<DB: DrawingBackend>(
+pub(crate) fn text_size<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     s: &str,
     size: f64,
@@ -1720,43 +1720,7 @@ impl FigureOutput {
 
     /// The PNG image (3× supersampled, averaged down).
     pub fn to_png(&self) -> Result<Vec<u8>> {
-        let (w, h) = self.size;
-        let k = SUPERSAMPLE;
-        let mut big = vec![255u8; (w * k * h * k * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut big, (w * k, h * k)).into_drawing_area();
-            self.draw_panels(&root, k as f64)?;
-            root.present()
-                .map_err(|e| anyhow!("rendering PNG: {e:?}"))?;
-        }
-        let mut small = vec![0u8; (w * h * 3) as usize];
-        let (bw, kk) = ((w * k) as usize, k * k);
-        for y in 0..h as usize {
-            for x in 0..w as usize {
-                for c in 0..3 {
-                    let mut sum = 0u32;
-                    for dy in 0..k as usize {
-                        let row = (y * k as usize + dy) * bw;
-                        for dx in 0..k as usize {
-                            sum += big[(row + x * k as usize + dx) * 3 + c] as u32;
-                        }
-                    }
-                    small[(y * w as usize + x) * 3 + c] = ((sum + kk / 2) / kk) as u8;
-                }
-            }
-        }
-        let mut out = Vec::new();
-        {
-            let mut enc = png::Encoder::new(&mut out, w, h);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
-            let mut wr = enc
-                .write_header()
-                .map_err(|e| anyhow!("encoding PNG: {e}"))?;
-            wr.write_image_data(&small)
-                .map_err(|e| anyhow!("encoding PNG: {e}"))?;
-        }
-        Ok(out)
+        png_supersampled(self.size, |root, k| self.draw_panels(root, k))
     }
 
     /// The SVG document.
@@ -1817,6 +1781,51 @@ impl FigureOutput {
         }
         Ok(())
     }
+}
+
+/// Render `draw(area, scale)` at [`SUPERSAMPLE`]× the pixel `size` and average it down into
+/// an RGB PNG (anti-aliased text and even line widths).
+pub(crate) fn png_supersampled(
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>, f64) -> Result<()>,
+) -> Result<Vec<u8>> {
+    let (w, h) = size;
+    let k = SUPERSAMPLE;
+    let mut big = vec![255u8; (w * k * h * k * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut big, (w * k, h * k)).into_drawing_area();
+        draw(&root, k as f64)?;
+        root.present()
+            .map_err(|e| anyhow!("rendering PNG: {e:?}"))?;
+    }
+    let mut small = vec![0u8; (w * h * 3) as usize];
+    let (bw, kk) = ((w * k) as usize, k * k);
+    for y in 0..h as usize {
+        for x in 0..w as usize {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for dy in 0..k as usize {
+                    let row = (y * k as usize + dy) * bw;
+                    for dx in 0..k as usize {
+                        sum += big[(row + x * k as usize + dx) * 3 + c] as u32;
+                    }
+                }
+                small[(y * w as usize + x) * 3 + c] = ((sum + kk / 2) / kk) as u8;
+            }
+        }
+    }
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc
+            .write_header()
+            .map_err(|e| anyhow!("encoding PNG: {e}"))?;
+        wr.write_image_data(&small)
+            .map_err(|e| anyhow!("encoding PNG: {e}"))?;
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -142,6 +142,22 @@ fn three_shards_merged_equal_the_single_run_byte_for_byte() {
         std::fs::read(&merged).unwrap(),
         std::fs::read(&single).unwrap()
     );
+    // The heat map of the result, PNG and SVG.
+    for ext in ["png", "svg"] {
+        let img = dir.join(format!("matrix.{ext}"));
+        let out = wec(&["plot", s(&single), "--out", s(&img)]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let bytes = std::fs::read(&img).unwrap();
+        if ext == "png" {
+            assert_eq!(&bytes[1..4], b"PNG");
+        } else {
+            assert!(String::from_utf8_lossy(&bytes).contains("<svg"));
+        }
+    }
     // Two parts only: incomplete, with a warning, no MAEP.
     let m2 = dir.join("m2.json");
     let out = wec(&[

@@ -105,6 +105,11 @@ pub struct SweepOptions {
     /// A cell whose J lies inside the modelled band by less than this fraction gets a
     /// warning (default 0.99).
     pub coverage_warning: f64,
+    /// Count a failed cell (e.g. a hydraulic circuit over its pressure limit: the device
+    /// would shut down) as 0 W in the MAEP and the capacity factor instead of withholding
+    /// them; the weight of the failed cells is reported (`failed_weight`).
+    #[serde(default)]
+    pub failed_as_zero: bool,
 }
 
 impl Default for SweepOptions {
@@ -116,6 +121,7 @@ impl Default for SweepOptions {
             rated_power: None,
             seeds: 1,
             coverage_warning: 0.99,
+            failed_as_zero: false,
         }
     }
 }
@@ -819,6 +825,8 @@ pub struct SweepResult {
     pub mean_power: Option<f64>,
     /// Cells that failed.
     pub failed: usize,
+    /// Their total weight (fraction of the year).
+    pub failed_weight: f64,
     /// The power matrix.
     pub power_matrix: PowerMatrix,
 }
@@ -832,7 +840,12 @@ impl SweepResult {
         let complete =
             cells.len() == meta.n_cells && cells.iter().enumerate().all(|(i, c)| c.index == i);
         let failed = cells.iter().filter(|c| c.mean_power.is_none()).count();
-        let ok = complete && failed == 0;
+        let failed_weight: f64 = cells
+            .iter()
+            .filter(|c| c.mean_power.is_none())
+            .map(|c| c.weight)
+            .sum();
+        let ok = complete && (failed == 0 || meta.options.failed_as_zero);
         let mean: f64 = cells
             .iter()
             .map(|c| c.mean_power.unwrap_or(0.0) * c.weight)
@@ -906,6 +919,7 @@ impl SweepResult {
             capacity_factor: clipped.zip(rated).filter(|_| ok).map(|(c, pr)| c / pr),
             mean_power: ok.then_some(mean),
             failed,
+            failed_weight,
             power_matrix,
             meta,
             cells,

@@ -33,8 +33,9 @@ use crate::util::{non_negative, write_atomic};
 /// Arguments of `wec plot`.
 #[derive(Args, Debug)]
 pub struct PlotArgs {
-    /// The file to plot: a time-series CSV, any CSV with the x column first, or hydrodynamic
-    /// data (HydroData `.json`, WAMIT `.out`/`.1`/prefix, NEMOH, AQWA `.AH1`, Capytaine `.nc`).
+    /// The file to plot: a time-series CSV, any CSV with the x column first, hydrodynamic
+    /// data (HydroData `.json`, WAMIT `.out`/`.1`/prefix, NEMOH, AQWA `.AH1`, Capytaine `.nc`),
+    /// or a sweep result (`wec sweep --out FILE.json`: the power-matrix heat map).
     pub file: PathBuf,
     /// Output image: `.png` or `.svg`.
     #[arg(long)]
@@ -132,6 +133,11 @@ pub fn run(a: &PlotArgs) -> Result<Report> {
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase())
         .unwrap_or_default();
+    if ext == "json" {
+        if let Some(r) = read_sweep(&a.file) {
+            return sweep_heat_map(&r, a, kind);
+        }
+    }
     let mut notes = Vec::new();
     let (figure, what) = match ext.as_str() {
         "csv" => {
@@ -182,6 +188,49 @@ pub fn run(a: &PlotArgs) -> Result<Report> {
         report.warn(n);
     }
     Ok(report)
+}
+
+/// A sweep result, if `path` is one (JSON with `meta`, `cells` and `power_matrix`).
+fn read_sweep(path: &std::path::Path) -> Option<wec_case::sweep::SweepResult> {
+    let text = wec_waves::files::read_text(path).ok()?;
+    if !text.contains("\"power_matrix\"") {
+        return None;
+    }
+    serde_json::from_str(&text).ok()
+}
+
+/// `wec plot SWEEP.json`: the power matrix as a heat map with occurrence contours.
+fn sweep_heat_map(
+    r: &wec_case::sweep::SweepResult,
+    a: &PlotArgs,
+    kind: ImageKind,
+) -> Result<Report> {
+    let h = (a.width as f64 * 0.7).round() as u32;
+    let map = crate::heatmap::power_matrix(r, (a.width, h));
+    let bytes = match kind {
+        ImageKind::Png => map.to_png()?,
+        ImageKind::Svg => map.to_svg()?.into_bytes(),
+    };
+    write_atomic(&a.out, &bytes)?;
+    Ok(Report::new(
+        json!({
+            "input": a.file.display().to_string(),
+            "kind": "sweep power matrix",
+            "out": a.out.display().to_string(),
+            "bytes": bytes.len(),
+            "size": [a.width, h],
+            "rows": map.y_edges.len() - 1,
+            "columns": map.x_edges.len() - 1,
+        }),
+        format!(
+            "{} (sweep power matrix, {} x {} bins) → {} ({} bytes)\n",
+            a.file.display(),
+            map.y_edges.len() - 1,
+            map.x_edges.len() - 1,
+            a.out.display(),
+            bytes.len()
+        ),
+    ))
 }
 
 /// A numeric table read from a CSV.

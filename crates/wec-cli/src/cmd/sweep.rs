@@ -100,6 +100,10 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Count failed cells (e.g. a hydraulic circuit over its pressure limit) as 0 W in the
+    /// MAEP instead of withholding it.
+    #[arg(long)]
+    pub failed_as_zero: bool,
 }
 
 /// `wec sweep merge`.
@@ -205,6 +209,7 @@ pub fn run(a: &SweepArgs) -> Result<Report> {
         width: a.width.or(cs.width),
         rated_power: a.rated_power.or(cs.rated_power),
         seeds: a.seeds.or(cs.seeds).unwrap_or(1),
+        failed_as_zero: a.failed_as_zero,
         ..Default::default()
     };
     let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
@@ -435,7 +440,16 @@ fn report(r: &SweepResult) -> Report {
         ));
     }
     if r.failed > 0 {
-        text.push_str(&format!("  {} cells failed (see their error)\n", r.failed));
+        text.push_str(&format!(
+            "  {} cells failed ({:.3} % of the year{}; see their error)\n",
+            r.failed,
+            100.0 * r.failed_weight,
+            if m.options.failed_as_zero {
+                ", counted as 0 W"
+            } else {
+                ": no MAEP without --failed-as-zero"
+            }
+        ));
     }
     let mut rep = Report::new(json, text);
     for w in &m.warnings {
