@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 use toml::Spanned;
+use wec_bem::geometry::{Dimensions, Geometry, GeometryKind, SymmetryChoice};
 use wec_freq::multibody::{AssemblyBuilder, BodyMass, BodySpec, Mooring, MultiBody};
 use wec_hydro::hemisphere::Hemisphere;
 use wec_hydro::wamit::{read_wamit_with, ExcitationKind, WamitOptions};
@@ -21,6 +22,7 @@ use wec_waves::range::{finite, non_negative, positive};
 use wec_waves::spectrum::Tabulated;
 use wec_waves::{SeaState, SpectrumSpec};
 
+use crate::bem::{BemBody, BemSettings, Surface as BemSurface};
 use crate::error::CaseError;
 use crate::hydraulic::{default_g_range, rename_fields, HydraulicParams, Machine};
 use crate::model::{
@@ -54,6 +56,7 @@ struct CaseToml {
     #[allow(dead_code)]
     sweep: Option<toml::Value>,
     control: Option<Spanned<ControlToml>>,
+    bem: Option<Spanned<BemToml>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -83,11 +86,46 @@ struct DriveTrainToml {
 
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
+struct BemToml {
+    panels: Option<usize>,
+    symmetry: Option<String>,
+    lid: Option<bool>,
+    clip: Option<bool>,
+    omega: Option<Vec<f64>>,
+    frequencies: Option<usize>,
+    omega_min: Option<f64>,
+    omega_max: Option<f64>,
+    density: Option<f64>,
+    gravity: Option<f64>,
+    depth: Option<f64>,
+    headings: Option<Vec<f64>>,
+    cache: Option<bool>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct GeometryToml {
+    kind: String,
+    radius: Option<f64>,
+    inner_radius: Option<f64>,
+    draft: Option<f64>,
+    length: Option<f64>,
+    width: Option<f64>,
+    thickness: Option<f64>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
 struct HydroToml {
     /// WAMIT output prefix (`dir/rm3` for `dir/rm3.1`, `.3`, `.hst`, `.out`, …).
     wamit: Option<String>,
     /// HydroData JSON file (`wec bem --out`).
     json: Option<String>,
+    /// A file in any format `wec` reads (detected: WAMIT `.out`/prefix, NEMOH directory,
+    /// AQWA `.AH1`, Capytaine `.nc`, BEMIO `.h5`, HydroData `.json`), checked on import.
+    file: Option<String>,
+    /// Accept a `file` the import checks call unusable.
+    force: Option<bool>,
     /// The analytic heaving hemisphere.
     hemisphere: Option<HemisphereToml>,
     density: Option<f64>,
@@ -120,7 +158,11 @@ enum InertiaToml {
 #[serde(deny_unknown_fields)]
 struct BodyToml {
     name: String,
-    hydro: String,
+    hydro: Option<String>,
+    mesh: Option<String>,
+    geometry: Option<GeometryToml>,
+    position: Option<[f64; 2]>,
+    rotation_centre: Option<[f64; 3]>,
     source_body: Option<SourceBodyToml>,
     modes: Option<Vec<String>>,
     mass: Option<f64>,
@@ -268,6 +310,86 @@ pub fn parse_mode(s: &str) -> std::result::Result<Mode, CaseError> {
     })
 }
 
+/// The name of the hydrodynamic source made by solving the bodies a case meshes.
+pub const BEM_SOURCE: &str = "bem";
+
+/// A body's active modes (default heave).
+fn body_modes(bv: &BodyToml) -> Result<Vec<Mode>> {
+    let modes: Vec<Mode> = match &bv.modes {
+        None => vec![Mode::Heave],
+        Some(v) => v.iter().map(|s| parse_mode(s)).collect::<Result<_>>()?,
+    };
+    if modes.is_empty() {
+        return Err(CaseError::Invalid(
+            "modes is empty: give at least one of surge, sway, heave, roll, pitch, yaw".into(),
+        ));
+    }
+    Ok(modes)
+}
+
+/// The `[bem]` table (module `crate::bem`): every value range-checked here.
+fn bem_settings(t: &BemToml) -> std::result::Result<BemSettings, String> {
+    let mut s = BemSettings::default();
+    if let Some(n) = t.panels {
+        s.mesh.panels = n;
+    }
+    if let Some(sym) = &t.symmetry {
+        s.mesh.symmetry = SymmetryChoice::parse(sym).ok_or_else(|| {
+            format!("symmetry = '{sym}' is not one of auto, none, mirror-y, mirror-xy, rotation")
+        })?;
+    }
+    s.mesh.lid = t.lid.unwrap_or(true);
+    s.mesh.clip = t.clip.unwrap_or(false);
+    s.cache = t.cache.unwrap_or(true);
+    let pos = |f: &str, v: f64| positive(f, v).map_err(|e| e.to_string());
+    if let Some(w) = &t.omega {
+        if t.frequencies.is_some() || t.omega_min.is_some() || t.omega_max.is_some() {
+            return Err("give either omega = [...] or frequencies/omega_min/omega_max".into());
+        }
+        if w.is_empty() || w.len() > 400 {
+            return Err(format!(
+                "omega has {} values: give 1 to 400 angular frequencies (rad/s)",
+                w.len()
+            ));
+        }
+        for (i, &x) in w.iter().enumerate() {
+            pos(&format!("omega[{i}]"), x)?;
+        }
+        s.omega = Some(w.clone());
+    }
+    if let Some(n) = t.frequencies {
+        if !(2..=400).contains(&n) {
+            return Err(format!("frequencies = {n} is out of range: 2 to 400"));
+        }
+        s.frequencies = n;
+    }
+    s.omega_min = t.omega_min.map(|x| pos("omega_min", x)).transpose()?;
+    s.omega_max = t.omega_max.map(|x| pos("omega_max", x)).transpose()?;
+    if let (Some(a), Some(b)) = (s.omega_min, s.omega_max) {
+        if b <= a {
+            return Err(format!(
+                "omega_max = {b} is out of range: above omega_min = {a} rad/s"
+            ));
+        }
+    }
+    if let Some(r) = t.density {
+        s.density = pos("density", r)?;
+    }
+    if let Some(g) = t.gravity {
+        s.gravity = pos("gravity", g)?;
+    }
+    if let Some(d) = t.depth {
+        s.depth = wec_hydro::Depth::Finite(pos("depth", d)?);
+    }
+    if let Some(h) = &t.headings {
+        for (i, &b) in h.iter().enumerate() {
+            finite(&format!("headings[{i}]"), b).map_err(|e| e.to_string())?;
+        }
+        s.headings = h.iter().map(|b| b.to_radians()).collect();
+    }
+    Ok(s)
+}
+
 /// Read and resolve a case file.
 pub fn load(path: &Path) -> Result<Case> {
     let text = wec_waves::files::read_text(path).map_err(|e| CaseError::Input {
@@ -296,10 +418,20 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         }
     };
 
+    // Waves (first: a BEM body's frequency grid follows the sea state).
+    let Some(w) = &raw.waves else {
+        return Err(cx.file_err("no [waves] table"));
+    };
+    let sea = sea_state(w.get_ref(), &resolve).map_err(|m| cx.err(w, format!("[waves]: {m}")))?;
+
     // Hydrodynamic sources.
-    if raw.hydro.is_empty() {
+    let meshed = raw
+        .body
+        .iter()
+        .any(|b| b.get_ref().mesh.is_some() || b.get_ref().geometry.is_some());
+    if raw.hydro.is_empty() && !meshed {
         return Err(cx.file_err(
-            "no [hydro.NAME] table: give at least one hydrodynamic source (wamit, json or hemisphere)",
+            "no [hydro.NAME] table: give at least one hydrodynamic source (file, wamit, json or hemisphere), or bodies with mesh = FILE or geometry = { kind = ... }",
         ));
     }
     let mut sources: BTreeMap<String, (HydroSource, String)> = BTreeMap::new();
@@ -307,6 +439,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
     for (name, h) in &raw.hydro {
         let hv = h.get_ref();
         let kinds = [
+            hv.file.is_some(),
             hv.wamit.is_some(),
             hv.json.is_some(),
             hv.hemisphere.is_some(),
@@ -317,12 +450,59 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         if kinds != 1 {
             return Err(cx.err(
                 h,
-                format!("hydro '{name}': give exactly one of wamit = PREFIX, json = FILE, hemisphere = {{ radius = R }}"),
+                format!("hydro '{name}': give exactly one of file = FILE (any format), wamit = PREFIX, json = FILE, hemisphere = {{ radius = R }}"),
             ));
         }
         let hline = cx.line(h);
         let at = |m: String| cx.err_line(hline, m);
-        let (src, desc) = if let Some(prefix) = &hv.wamit {
+        if hv.force.is_some() && hv.file.is_none() {
+            return Err(cx.err(
+                h,
+                format!("hydro '{name}': force applies to file = FILE only"),
+            ));
+        }
+        let (src, desc) = if let Some(file) = &hv.file {
+            let density = hv
+                .density
+                .map(|r| positive(&format!("hydro '{name}' density"), r))
+                .transpose()
+                .map_err(|e| at(e.to_string()))?;
+            let gravity = hv
+                .gravity
+                .map(|g| positive(&format!("hydro '{name}' gravity"), g))
+                .transpose()
+                .map_err(|e| at(e.to_string()))?;
+            let excitation = match hv.excitation.as_deref() {
+                None | Some("total") => ExcitationKind::Total,
+                Some("froude-krylov") => ExcitationKind::FroudeKrylov,
+                Some("scattering") => ExcitationKind::Scattering,
+                Some(o) => {
+                    return Err(cx.err(
+                        h,
+                        format!("hydro '{name}': excitation = '{o}' is not one of total, froude-krylov, scattering"),
+                    ))
+                }
+            };
+            let p = resolve(file);
+            let opts = wec_hydro::formats::ReadOptions {
+                density,
+                gravity,
+                excitation,
+                force: hv.force.unwrap_or(false),
+            };
+            let (d, report) = wec_hydro::formats::read_checked(&p, &opts)
+                .map_err(|e| at(format!("hydro '{name}': {e}")))?;
+            let format = wec_hydro::formats::detect(&p)
+                .map(|f| f.name())
+                .unwrap_or("?");
+            let mut desc = format!("{} ({format}: {})", p.display(), d.source);
+            if opts.force {
+                if let Some(reason) = report.refusal() {
+                    desc.push_str(&format!("; accepted with force = true despite: {reason}"));
+                }
+            }
+            (HydroSource::Data(Box::new(d)), desc)
+        } else if let Some(prefix) = &hv.wamit {
             let Some(rho) = hv.density else {
                 return Err(cx.err(
                     h,
@@ -394,6 +574,110 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         sources.insert(name.clone(), (src, desc));
     }
 
+    // Bodies meshed by the case: solved together by the BEM.
+    let mut bem_bodies: Vec<BemBody> = Vec::new();
+    for b in &raw.body {
+        let bv = b.get_ref();
+        let e = |m: String| cx.err(b, format!("body '{}': {m}", bv.name));
+        let given = [bv.hydro.is_some(), bv.mesh.is_some(), bv.geometry.is_some()]
+            .iter()
+            .filter(|&&x| x)
+            .count();
+        if given != 1 {
+            return Err(e(
+                "give exactly one of hydro = NAME, mesh = FILE, geometry = { kind = ..., ... }"
+                    .into(),
+            ));
+        }
+        if bv.hydro.is_some() {
+            if bv.position.is_some() || bv.rotation_centre.is_some() {
+                return Err(e("position and rotation_centre apply to a body meshed by the case (mesh or geometry); a hydrodynamic file gives its own reference point".into()));
+            }
+            continue;
+        }
+        if bv.source_body.is_some() {
+            return Err(e("source_body applies to hydro = NAME only".into()));
+        }
+        let surface = if let Some(m) = &bv.mesh {
+            BemSurface::File(resolve(m))
+        } else {
+            let g = bv.geometry.as_ref().expect("checked above");
+            let kind = GeometryKind::parse(&g.kind).ok_or_else(|| {
+                e(format!(
+                    "geometry kind = '{}' is not one of {}",
+                    g.kind,
+                    GeometryKind::ALL.map(|k| k.name()).join(", ")
+                ))
+            })?;
+            let dims = Dimensions {
+                radius: g.radius,
+                inner_radius: g.inner_radius,
+                draft: g.draft,
+                length: g.length,
+                width: g.width,
+                thickness: g.thickness,
+            };
+            BemSurface::Generated(
+                Geometry::new(kind, dims, &|f: &str| f.to_string())
+                    .map_err(|x| e(format!("geometry: {x}")))?,
+            )
+        };
+        let position = bv.position.unwrap_or([0.0, 0.0]);
+        if position.iter().any(|x| !x.is_finite()) {
+            return Err(e(format!(
+                "position = {position:?} is out of range: two finite numbers [x, y] (m)"
+            )));
+        }
+        if let Some(c) = bv.rotation_centre {
+            if c.iter().any(|x| !x.is_finite()) {
+                return Err(e(format!(
+                    "rotation_centre = {c:?} is out of range: three finite numbers [x, y, z] (m)"
+                )));
+            }
+        }
+        bem_bodies.push(BemBody {
+            name: bv.name.clone(),
+            surface,
+            modes: body_modes(bv).map_err(|x| e(x.to_string()))?,
+            position,
+            rotation_centre: bv.rotation_centre,
+        });
+    }
+    if bem_bodies.is_empty() {
+        if let Some(t) = &raw.bem {
+            return Err(cx.err(t, "[bem] applies to bodies given by mesh = FILE or geometry = { ... }; no body of this case is"));
+        }
+    } else {
+        if sources.contains_key(BEM_SOURCE) {
+            return Err(cx.file_err(format!("[hydro.{BEM_SOURCE}]: the name '{BEM_SOURCE}' is reserved for the bodies this case meshes; rename the table")));
+        }
+        let settings = match &raw.bem {
+            None => BemSettings::default(),
+            Some(t) => bem_settings(t.get_ref()).map_err(|m| cx.err(t, format!("[bem]: {m}")))?,
+        };
+        let time_domain = raw
+            .analysis
+            .as_ref()
+            .is_some_and(|a| a.get_ref().domain == "time");
+        let solved = crate::bem::solve_bodies(&bem_bodies, &settings, &sea, time_domain, path)
+            .map_err(|err| {
+                let msg = err.to_string();
+                match raw
+                    .body
+                    .iter()
+                    .find(|b| msg.contains(&format!("'{}'", b.get_ref().name)))
+                {
+                    Some(b) => cx.err(b, msg),
+                    None => cx.file_err(msg),
+                }
+            })?;
+        provenance.insert(BEM_SOURCE.to_string(), solved.description.clone());
+        sources.insert(
+            BEM_SOURCE.to_string(),
+            (HydroSource::Data(Box::new(solved.data)), solved.description),
+        );
+    }
+
     // Bodies: resolve source bodies and modes.
     if raw.body.is_empty() {
         return Err(cx.file_err("no [[body]]: a case needs at least one body"));
@@ -415,10 +699,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         if resolved.iter().any(|(n, _)| n == &bv.name) {
             return Err(e("a body with this name is already defined".into()));
         }
-        let Some((src, _)) = sources.get(&bv.hydro) else {
+        let hydro_name = bv.hydro.clone().unwrap_or_else(|| BEM_SOURCE.to_string());
+        let Some((src, _)) = sources.get(&hydro_name) else {
             return Err(e(format!(
                 "hydro = '{}' is not a [hydro.NAME] of this case (defined: {})",
-                bv.hydro,
+                hydro_name,
                 sources.keys().cloned().collect::<Vec<_>>().join(", ")
             )));
         };
@@ -430,7 +715,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                     return Err(e(format!(
                         "source_body = {i} is out of range: 1 to {} (bodies of hydro '{}': {})",
                         hb.len(),
-                        bv.hydro,
+                        hydro_name,
                         names.join(", ")
                     )));
                 }
@@ -440,7 +725,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 names.iter().position(|x| x == n).ok_or_else(|| {
                     e(format!(
                         "source_body = '{n}' is not a body of hydro '{}' (bodies: {})",
-                        bv.hydro,
+                        hydro_name,
                         names.join(", ")
                     ))
                 })?
@@ -451,25 +736,13 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 None => {
                     return Err(e(format!(
                         "hydro '{}' has several bodies ({}); say which with source_body",
-                        bv.hydro,
+                        hydro_name,
                         names.join(", ")
                     )))
                 }
             },
         };
-        let modes: Vec<Mode> = match &bv.modes {
-            None => vec![Mode::Heave],
-            Some(v) => v
-                .iter()
-                .map(|s| parse_mode(s))
-                .collect::<Result<_>>()
-                .map_err(|x| e(x.to_string()))?,
-        };
-        if modes.is_empty() {
-            return Err(e(
-                "modes is empty: give at least one of surge, sway, heave, roll, pitch, yaw".into(),
-            ));
-        }
+        let modes = body_modes(bv).map_err(|x| e(x.to_string()))?;
         let finite6 = |m: &[[f64; 6]; 6], what: &str| -> Result<()> {
             if m.iter().flatten().all(|x| x.is_finite()) {
                 Ok(())
@@ -532,7 +805,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         resolved.push((
             bv.name.clone(),
             Resolved {
-                source: bv.hydro.clone(),
+                source: hydro_name,
                 source_body,
                 modes,
                 mass,
@@ -712,11 +985,6 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         });
     }
 
-    // Waves.
-    let Some(w) = &raw.waves else {
-        return Err(cx.file_err("no [waves] table"));
-    };
-    let sea = sea_state(w.get_ref(), &resolve).map_err(|m| cx.err(w, format!("[waves]: {m}")))?;
     system.heading = sea.heading();
 
     let case = Case {

@@ -562,3 +562,42 @@ fn per_pto_power_with_two_ptos() {
         "powers in the ratio of the dampings: {ratio}"
     );
 }
+
+/// `examples/hemisphere-bem.toml` (the hemisphere meshed and solved by the case) runs through
+/// the CLI and is within the BEM's discretisation error of `wec freq` on Hulme's hemisphere
+/// (the same optimised damper; 64 × 16 panels: 0.13 % measured, 1.5 % bound as in
+/// wec-case's bem_case tests); its `hydro.bem` provenance names the mesh and the cache. Run on
+/// a copy in a scratch directory so the cache is not written into the source tree.
+#[test]
+fn hemisphere_bem_example_runs_and_matches_the_analytic_hemisphere() {
+    let text = std::fs::read_to_string(repo().join("examples/hemisphere-bem.toml")).unwrap();
+    let case = write_case("hemi-bem", &text);
+    let r = json_of(&["run", case.to_str().unwrap(), "--json"]);
+    let f = json_of(&[
+        "freq",
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--optimize",
+        "damping",
+        "--json",
+    ]);
+    let pb = r["ptos"]["pto"]["mean_power"].as_f64().unwrap();
+    let pa = f["power"].as_f64().unwrap();
+    assert!((pb / pa - 1.0).abs() < 0.015, "{pb} vs {pa}");
+    let prov = r["hydro"]["bem"].as_str().unwrap();
+    assert!(
+        prov.contains("hemisphere a = 5 m") && prov.contains("cached in"),
+        "{prov}"
+    );
+    // The rerun reads the cache and prints the same numbers.
+    let again = json_of(&["run", case.to_str().unwrap(), "--json"]);
+    assert_eq!(again["ptos"], r["ptos"]);
+    assert!(again["hydro"]["bem"]
+        .as_str()
+        .unwrap()
+        .contains("read from the cache"));
+}
