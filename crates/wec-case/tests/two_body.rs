@@ -217,3 +217,55 @@ fn rm3_drag_example() {
     // Without drag the PTO takes 285.94 kW (docs/validation.md); the drag changes it.
     assert!((pf - 285.94e3).abs() > 1e3, "{pf}");
 }
+
+/// With the spar held (a ground spring of stiffness k on its heave, k → ∞) the two-body RM3
+/// with a relative PTO becomes the one-body float with the same PTO to the ground, on the
+/// float's coefficients with the spar present but fixed (the one-body case of source body
+/// "float"). The spar's motion, and so the difference, falls as |Z_spar|/k with |Z_spar| the
+/// spar's heave impedance stiffness (≈ 1e7 N/m at T = 8 s): at k = 1e12 N/m the powers and
+/// float amplitudes agree to 1e-5 (measured 5.3e-7 and 5.0e-7), and the difference is 100×
+/// larger at k = 1e10 (frequency domain: exact linear algebra, no integrator in the way).
+#[test]
+fn two_body_run_with_one_body_held_equals_the_one_body_run() {
+    let base = |k: Option<f64>| {
+        let spar = match k {
+            Some(_) => "[[body]]\nname = \"spar\"\nhydro = \"rm3\"\nmass = 886687.0\n",
+            None => "",
+        };
+        let pto = match k {
+            Some(_) => "between = [\"float\", \"spar\"]",
+            None => "body = \"float\"",
+        };
+        let mooring = match k {
+            Some(k) => format!("[[mooring]]\nbody = \"spar\"\nstiffness = {k:e}\n"),
+            None => String::new(),
+        };
+        format!(
+            "[hydro.rm3]\nwamit = \"../data/rm3/rm3\"\ndensity = 1000.0\n\
+             [[body]]\nname = \"float\"\nhydro = \"rm3\"\nsource_body = \"float\"\nmass = 725833.0\n{spar}\
+             [[pto]]\nname = \"pto\"\n{pto}\ndamping = 1.2e6\n{mooring}{REGULAR}\
+             [analysis]\ndomain = \"frequency\"\n"
+        )
+    };
+    let stats = |k: Option<f64>| run_text(&base(k)).1.stats;
+    let one = stats(None);
+    let diff = |k: f64| {
+        let two = stats(Some(k));
+        (
+            (two.power[0] / one.power[0] - 1.0).abs(),
+            (two.amplitude[0] / one.amplitude[0] - 1.0).abs(),
+        )
+    };
+    let (dp12, dx12) = diff(1e12);
+    let (dp10, dx10) = diff(1e10);
+    assert!(dp12 < 1e-5 && dx12 < 1e-5, "k = 1e12: {dp12:e}, {dx12:e}");
+    assert!(
+        (80.0..125.0).contains(&(dp10 / dp12)),
+        "1/k: {dp10:e} at 1e10, {dp12:e} at 1e12"
+    );
+    // The 1/k law: 100× between the two (measured 100.04× in power, 100.05× in amplitude).
+    assert!(
+        (80.0..125.0).contains(&(dx10 / dx12)),
+        "{dx10:e} / {dx12:e}"
+    );
+}
