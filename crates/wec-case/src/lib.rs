@@ -18,6 +18,7 @@
 pub mod bem;
 pub mod control;
 pub mod error;
+pub mod ex3_3;
 pub mod file;
 pub mod hydraulic;
 pub mod model;
