@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Every test of wec, in order: the Rust workspace (cargo test), then the Python checks in
-# tests/python (pytest, in a virtual environment made here from tests/python/requirements.txt),
-# then the browser test of `wec report` in tests/browser (headless Chromium driven by
+# tests/python and the tests of the Python package (crates/wec-py/tests), with pytest in a
+# virtual environment made here from tests/python/requirements.txt and
+# crates/wec-py/requirements.txt (the package's wheel is built with maturin in the same cargo
+# target directory, so only the extension module itself is compiled again, and installed
+# there), then the browser test of `wec report` in tests/browser (headless Chromium driven by
 # playwright-core, pinned in tests/browser/package-lock.json and installed here by `npm ci`).
 # A missing tool is an error, never a skip: this script needs cargo, CPython >= 3.9 with venv,
 # node >= 18 with npm, and Chromium at /usr/bin/chromium or $CHROMIUM (Debian: apt-get install
@@ -33,9 +36,20 @@ WEC_BIN="$(cd "$target/release" && pwd)/wec"
 echo "== Python: venv .venv-test, pytest tests/python"
 venv=.venv-test
 [ -x "$venv/bin/python" ] || "$PY" -m venv "$venv"
-"$venv/bin/python" -m pip install -q --disable-pip-version-check -r tests/python/requirements.txt
+"$venv/bin/python" -m pip install -q --disable-pip-version-check \
+  -r tests/python/requirements.txt -r crates/wec-py/requirements.txt
+
+echo "== Python package: maturin build, install the wheel into $venv"
+wheels="$target/wheels"
+rm -f "$wheels"/wec-*.whl
+"$venv/bin/maturin" build --release -q -m crates/wec-py/Cargo.toml --out "$wheels" \
+  --interpreter "$venv/bin/python"
+wheel=$(ls -t "$wheels"/wec-*.whl 2>/dev/null | head -n 1)
+[ -n "$wheel" ] || fail "maturin built no wheel into $wheels"
+"$venv/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps "$wheel"
+
 # pytest exits 5 when it collects nothing: that is a failure here too (set -e).
-"$venv/bin/python" -m pytest tests/python -q
+"$venv/bin/python" -m pytest tests/python crates/wec-py/tests -q
 
 echo "== browser: tests/browser (wec report in headless Chromium)"
 (cd tests/browser && npm ci --silent --no-audit --no-fund)

@@ -385,7 +385,16 @@ pub fn prepare_geometry(g: &Geometry, opts: &MeshOptions) -> Result<PreparedMesh
 /// Read a mesh file (STL, WAMIT `.gdf`, NEMOH `.dat`), clip it at z = 0 if asked, choose its
 /// symmetry, check it is a usable closed wetted surface, and add a lid from its waterline.
 pub fn prepare_file(path: &Path, opts: &MeshOptions) -> Result<PreparedMesh, BemError> {
-    let mut m = read_mesh(path)?;
+    prepare_mesh(read_mesh(path)?, &format!("mesh {}", path.display()), opts)
+}
+
+/// [`prepare_file`] on a mesh already in memory (with its symmetry flags; a plain mesh for
+/// one given as vertices and faces), `description` naming it for provenance.
+pub fn prepare_mesh(
+    mut m: SymmetricMesh,
+    description: &str,
+    opts: &MeshOptions,
+) -> Result<PreparedMesh, BemError> {
     if opts.clip {
         m.part = m.part.clipped_at_waterline();
     }
@@ -423,7 +432,7 @@ pub fn prepare_file(path: &Path, opts: &MeshOptions) -> Result<PreparedMesh, Bem
     Ok(PreparedMesh {
         mesh: part,
         lid,
-        description: format!("mesh {}", path.display()),
+        description: description.to_string(),
     })
 }
 

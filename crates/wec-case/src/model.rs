@@ -321,6 +321,20 @@ pub struct Case {
 }
 
 impl Case {
+    /// Override the case's body-to-body hydrodynamic coupling (`[analysis] coupling`): keep
+    /// (`true`) or drop the off-diagonal blocks of A, B and the memory functions.
+    pub fn set_coupling(&mut self, on: bool) {
+        self.coupling = on;
+        self.system = self.system.with_coupling(on);
+    }
+
+    /// Solve the case in the frequency domain whatever its `[analysis] domain` (the time
+    /// settings are then unused); checked again, since nonlinear PTOs need the time domain.
+    pub fn use_frequency_domain(&mut self) -> Result<(), CaseError> {
+        self.domain = Domain::Frequency;
+        self.check()
+    }
+
     /// Checks that involve several parts: the wave frequencies inside the hydrodynamic data,
     /// reactive optimisation only in a regular wave, nonlinear PTOs only in the time domain
     /// and at most one of them.

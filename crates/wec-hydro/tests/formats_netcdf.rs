@@ -453,3 +453,46 @@ fn every_shared_capytaine_file_reads() {
         assert_convention(&d, 0, heave_tol, 2.0, rel);
     }
 }
+
+/// The excitation parts read apart (`read_capytaine_nc_with`): Froude–Krylov plus
+/// diffraction equals the stored total to rounding (Capytaine sums them in float64), the
+/// parts are conjugated like the total (the heave FK force tends to +ρgS with zero phase at
+/// low frequency, where diffraction vanishes), and a file our writer made, which keeps only
+/// the total, names the missing variable.
+#[test]
+fn excitation_parts_read_apart_add_up_to_the_total() {
+    use wec_hydro::formats::netcdf::read_capytaine_nc_with;
+    use wec_hydro::wamit::ExcitationKind;
+    let path = repo().join("data/bem-formats/capytaine/cylinder_hydrodynamics.nc");
+    let total = read_capytaine_nc(&path).unwrap();
+    let fk = read_capytaine_nc_with(&path, ExcitationKind::FroudeKrylov).unwrap();
+    let sc = read_capytaine_nc_with(&path, ExcitationKind::Scattering).unwrap();
+    assert_eq!(fk.omega, total.omega);
+    let scale = total.excitation[0]
+        .iter()
+        .flat_map(|v| v.iter().map(|x| x.norm()))
+        .fold(0.0, f64::max);
+    for (w, t) in total.excitation[0].iter().enumerate() {
+        let err = (t - &fk.excitation[0][w] - &sc.excitation[0][w])
+            .iter()
+            .map(|x| x.norm())
+            .fold(0.0, f64::max);
+        assert!(err <= 1e-12 * scale, "omega {}: {err}", total.omega[w]);
+    }
+    let h = idx(&total, 0, Mode::Heave);
+    let c33 = total.hydrostatic_stiffness[(h, h)];
+    let f3 = fk.excitation[0][0][h];
+    assert!(
+        (f3.re - c33).abs() < 0.05 * c33 && f3.im.abs() < 0.05 * c33,
+        "{f3} vs {c33}"
+    );
+    assert!(sc.excitation[0][0][h].norm() < 0.05 * c33);
+
+    let dir = std::env::temp_dir().join(format!("wec-nc-parts-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ours = dir.join("total_only.nc");
+    write_capytaine_nc(&total, &ours).unwrap();
+    let err = read_capytaine_nc_with(&ours, ExcitationKind::Scattering).unwrap_err();
+    assert!(err.to_string().contains("diffraction_force"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -39,20 +39,12 @@ fn output_format(a: &ConvertArgs) -> Result<Format> {
             _ => bail!("--to = '{t}' is not allowed: expected json, wamit, nc or h5"),
         };
     }
-    let ext = a
-        .output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase());
-    Ok(match ext.as_deref() {
-        Some("json") => Format::HydroJson,
-        Some("nc") => Format::CapytaineNetcdf,
-        Some("h5") => Format::BemioH5,
-        Some("out" | "1") | None => Format::Wamit,
-        Some(e) => bail!(
-            "{}: cannot tell the output format from '.{e}': give --to json, wamit, nc or h5",
-            a.output.display()
-        ),
+    Format::for_output(&a.output).ok_or_else(|| {
+        anyhow!(
+            "{}: cannot tell the output format from '.{}': give --to json, wamit, nc or h5",
+            a.output.display(),
+            a.output.extension().unwrap_or_default().to_string_lossy()
+        )
     })
 }
 

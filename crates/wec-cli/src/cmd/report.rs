@@ -90,15 +90,9 @@ pub fn run(a: &ReportArgs) -> Result<Report> {
         bodies_mesh.insert(name.clone(), (m.full(), path.clone()));
     }
     let results = wec_case::run(&mut case, None)?;
-    let extra = match &results.time {
-        None => serde_json::Map::new(),
-        Some(tr) => super::run::time_json(&case, tr)?,
-    };
-    let mut summary = super::run::report(&case, &results.stats, extra);
-    let mut warnings: Vec<String> = Vec::new();
-    if let Some(tr) = &results.time {
-        warnings.extend(tr.result.warnings.iter().map(|w| w.message.clone()));
-    }
+    let s = wec_case::summary::summary(&case, &results)?;
+    let mut summary = crate::report::Report::new(s.json, s.text);
+    let mut warnings: Vec<String> = s.warnings;
     for w in &warnings {
         summary.warn(w.clone());
     }

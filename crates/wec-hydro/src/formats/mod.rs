@@ -76,6 +76,29 @@ impl Format {
         .find(|f| f.name() == s)
     }
 
+    /// Whether the reader of this format honours [`ReadOptions::excitation`] (reads the
+    /// Froude–Krylov and scattering parts apart, where the files hold them). The other
+    /// readers give the total excitation whatever is asked.
+    pub fn has_excitation_parts(self) -> bool {
+        matches!(
+            self,
+            Format::Wamit | Format::Nemoh | Format::CapytaineNetcdf
+        )
+    }
+
+    /// The format [`write`] uses for an output path, from its extension: `.json`, `.nc`,
+    /// `.h5`, `.out`/`.1` or none (WAMIT); `None` for any other extension (callers say how
+    /// to give the format).
+    pub fn for_output(path: &Path) -> Option<Format> {
+        match extension(path).as_deref() {
+            Some("json") => Some(Format::HydroJson),
+            Some("nc") => Some(Format::CapytaineNetcdf),
+            Some("h5") => Some(Format::BemioH5),
+            Some("out" | "1") | None => Some(Format::Wamit),
+            Some(_) => None,
+        }
+    }
+
     /// Formats [`write`] can produce.
     pub fn writable() -> &'static [Format] {
         &[
@@ -272,7 +295,7 @@ pub fn read_unchecked(path: &Path, opts: &ReadOptions) -> Result<HydroData, Hydr
             d
         }
         Format::CapytaineNetcdf => {
-            let d = netcdf::read_capytaine_nc(path)?;
+            let d = netcdf::read_capytaine_nc_with(path, opts.excitation)?;
             own_density(&d)?;
             d
         }

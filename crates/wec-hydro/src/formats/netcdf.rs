@@ -54,6 +54,7 @@ use wec_waves::Depth;
 use crate::data::HydroData;
 use crate::dof::{BodyInfo, Dof, Mode};
 use crate::error::HydroError;
+use crate::wamit::ExcitationKind;
 
 /// Largest file the binary readers accept [bytes] (1 GiB); larger files are refused before
 /// any allocation.
@@ -120,9 +121,17 @@ pub(crate) fn capytaine_mode_name(mode: Mode) -> &'static str {
 /// Read a Capytaine dataset (NetCDF classic or NetCDF-4) into [`HydroData`] in SI units and
 /// this crate's `exp(+iωt)` convention (module doc).
 pub fn read_capytaine_nc(path: &Path) -> Result<HydroData, HydroError> {
+    read_capytaine_nc_with(path, ExcitationKind::Total)
+}
+
+/// [`read_capytaine_nc`] with the excitation of `kind`: the total (`excitation_force`, else
+/// `Froude_Krylov_force + diffraction_force`), the Froude–Krylov part alone
+/// (`Froude_Krylov_force`) or the diffraction (scattering) part alone (`diffraction_force`),
+/// each Γ(ω, β) per unit amplitude (3.61). A part the file lacks is an error naming it.
+pub fn read_capytaine_nc_with(path: &Path, kind: ExcitationKind) -> Result<HydroData, HydroError> {
     let file = path.display().to_string();
     let bytes = read_capped(path)?;
-    let data = guarded(&file, || read_capytaine_nc_bytes(bytes, &file))?;
+    let data = guarded(&file, || read_nc_bytes(bytes, &file, kind))?;
     // Physical sanity where the data enter (crate::validate).
     crate::validate::check_data(&data)
         .map_err(|e| HydroError::Invalid(format!("{file}: {}", strip_invalid(e))))?;
@@ -140,9 +149,22 @@ fn strip_invalid(e: HydroError) -> String {
 /// [`read_capytaine_nc`] on the bytes of a file (`file` names it in errors). May panic only
 /// if the underlying decoder does; [`read_capytaine_nc`] guards against that.
 pub fn read_capytaine_nc_bytes(bytes: Vec<u8>, file: &str) -> Result<HydroData, HydroError> {
+    read_nc_bytes(bytes, file, ExcitationKind::Total)
+}
+
+fn read_nc_bytes(
+    bytes: Vec<u8>,
+    file: &str,
+    kind: ExcitationKind,
+) -> Result<HydroData, HydroError> {
     let nc = NcFile::from_vec(bytes)
         .map_err(|e| parse_err(file, format!("not a readable NetCDF file: {e}")))?;
-    Reader { nc: &nc, file }.read()
+    Reader {
+        nc: &nc,
+        file,
+        kind,
+    }
+    .read()
 }
 
 /// An n-dimensional table of f64 with named dimensions, in row-major order.
@@ -196,6 +218,8 @@ impl Table {
 struct Reader<'a> {
     nc: &'a NcFile,
     file: &'a str,
+    /// Which excitation to read.
+    kind: ExcitationKind,
 }
 
 impl Reader<'_> {
@@ -326,9 +350,24 @@ impl Reader<'_> {
         // unusable (A(0), A(∞) are then unknown).
         let am = self.require_table("added_mass")?;
         let rd = self.require_table("radiation_damping")?;
-        let exc_tables: Vec<Table> = match self.table("excitation_force")? {
-            Some(t) => vec![t],
-            None => {
+        let part = |name: &str| -> Result<Vec<Table>, HydroError> {
+            match self.table(name)? {
+                Some(t) => Ok(vec![t]),
+                None => Err(self.err(format!(
+                    "no variable {name}: the file has no separate {} excitation",
+                    if name == "diffraction_force" {
+                        "diffraction"
+                    } else {
+                        "Froude-Krylov"
+                    }
+                ))),
+            }
+        };
+        let exc_tables: Vec<Table> = match (self.kind, self.table("excitation_force")?) {
+            (ExcitationKind::FroudeKrylov, _) => part("Froude_Krylov_force")?,
+            (ExcitationKind::Scattering, _) => part("diffraction_force")?,
+            (ExcitationKind::Total, Some(t)) => vec![t],
+            (ExcitationKind::Total, None) => {
                 let fk = self.table("Froude_Krylov_force")?;
                 let df = self.table("diffraction_force")?;
                 match (fk, df) {
