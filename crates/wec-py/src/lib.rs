@@ -25,6 +25,7 @@ use pyo3::prelude::*;
 pub mod bem;
 pub mod case;
 pub mod hydro;
+pub mod sweep;
 
 /// A `ValueError` with `message` (bad input: the library's message).
 pub fn value_error(message: impl Display) -> PyErr {
@@ -131,5 +132,7 @@ fn _wec(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bem::mesh_file, m)?)?;
     m.add_function(wrap_pyfunction!(bem::mesh_arrays, m)?)?;
     m.add_function(wrap_pyfunction!(bem::bem, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_merge, m)?)?;
     Ok(())
 }

@@ -15,11 +15,14 @@ freq, time
     One body in the frequency or time domain, mirroring ``wec freq`` and ``wec time``.
 bem, mesh
     The boundary-element solver on generated bodies, mesh files or numpy meshes.
+sweep, SweepResult
+    Power matrices and MAEP over sea states, in Rust threads or on a Dask cluster.
 """
 from . import mesh
 from ._bem import bem
 from ._case import Case, Result, freq, time
 from ._hydro import read_hydro, write_hydro
+from ._sweep import SweepResult, sweep
 from ._wec import __version__
 
-__all__ = ["bem", "mesh", "Case", "Result", "freq", "time", "read_hydro", "write_hydro", "__version__"]
+__all__ = ["sweep", "SweepResult", "bem", "mesh", "Case", "Result", "freq", "time", "read_hydro", "write_hydro", "__version__"]

@@ -123,18 +123,31 @@ class Case:
     """
 
     def __init__(self, source: Union[PathLike, Mapping[str, Any]], *, base: Optional[PathLike] = None):
+        # What rebuilds this case in another process (pickling for Dask workers).
+        self._source: Any = None
+        self._overrides: Dict[str, Any] = {}
         if isinstance(source, _wec.Case):
             self._case = source
             return
-        base_dir = os.fspath(base) if base is not None else os.getcwd()
+        base_dir = os.path.abspath(os.fspath(base)) if base is not None else os.getcwd()
         if isinstance(source, Mapping):
-            self._case = _wec.Case.from_json(json.dumps(_plain(source)), base_dir)
-        elif isinstance(source, os.PathLike) or ("\n" not in source and "=" not in source):
+            text = json.dumps(_plain(source))
+            self._case = _wec.Case.from_json(text, base_dir)
+            self._source = ("json", text, base_dir)
+        elif isinstance(source, os.PathLike) or (isinstance(source, str) and "\n" not in source and "=" not in source):
+            path = os.path.abspath(os.fspath(source))
             self._case = _wec.Case.from_file(os.fspath(source))
+            self._source = ("file", path, None)
         elif isinstance(source, str):
             self._case = _wec.Case.from_toml(source, base_dir)
+            self._source = ("toml", source, base_dir)
         else:
             raise TypeError(f"Case(source): expected a path, TOML text or a dict, not {type(source).__name__}")
+
+    def __reduce__(self):
+        if self._source is None:
+            raise TypeError("this wec.Case cannot be pickled (it was not made from a file, TOML text or dict)")
+        return (_rebuild, (self._source, self._overrides))
 
     @classmethod
     def from_file(cls, path: PathLike) -> "Case":
@@ -176,7 +189,10 @@ class Case:
         domain : {"frequency", "time"}, optional
             Solve in this domain (``"time"`` needs the case's time settings).
         """
-        return Case(self._case.with_overrides(coupling, domain))
+        c = Case(self._case.with_overrides(coupling, domain))
+        c._source = self._source
+        c._overrides = {**self._overrides, **{k: v for k, v in (("coupling", coupling), ("domain", domain)) if v is not None}}
+        return c
 
     def run(self, *, coupling: Optional[bool] = None, domain: Optional[str] = None,
             progress: Union[bool, Callable[[int, float, float], None], None] = None) -> Result:
@@ -205,6 +221,17 @@ class Case:
 
     def __repr__(self) -> str:
         return f"<wec.Case {self.title or ''!s} ({self.domain} domain, DOFs {self.dof_labels})>"
+
+
+def _rebuild(source, overrides) -> "Case":
+    kind, x, base = source
+    if kind == "file":
+        c = Case(pathlib.Path(x))
+    elif kind == "toml":
+        c = Case.from_toml(x, base=base)
+    else:
+        c = Case(json.loads(x), base=base)
+    return c.with_overrides(**overrides) if overrides else c
 
 
 def _plain(x: Any) -> Any:

@@ -48,7 +48,7 @@ def optimisation_bar(progress: Progress) -> Iterator[Optional[Callable[[int, flo
 
 
 @contextlib.contextmanager
-def cells_bar(progress: Progress, total: int) -> Iterator[Optional[Callable[[int], None]]]:
+def cells_bar(progress: Progress, total: Optional[int]) -> Iterator[Optional[Callable[[int], None]]]:
     """A callback ``(cells done)`` for a sweep of ``total`` cells."""
     if callable(progress):
         yield progress
