@@ -461,28 +461,28 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 format!("hydro '{name}': force applies to file = FILE only"),
             ));
         }
+        let excitation = match hv.excitation.as_deref() {
+            None | Some("total") => ExcitationKind::Total,
+            Some("froude-krylov") => ExcitationKind::FroudeKrylov,
+            Some("scattering") => ExcitationKind::Scattering,
+            Some(o) => {
+                return Err(cx.err(
+                    h,
+                    format!("hydro '{name}': excitation = '{o}' is not one of total, froude-krylov, scattering"),
+                ))
+            }
+        };
+        let gravity = hv
+            .gravity
+            .map(|g| positive(&format!("hydro '{name}' gravity"), g))
+            .transpose()
+            .map_err(|e| at(e.to_string()))?;
         let (src, desc) = if let Some(file) = &hv.file {
             let density = hv
                 .density
                 .map(|r| positive(&format!("hydro '{name}' density"), r))
                 .transpose()
                 .map_err(|e| at(e.to_string()))?;
-            let gravity = hv
-                .gravity
-                .map(|g| positive(&format!("hydro '{name}' gravity"), g))
-                .transpose()
-                .map_err(|e| at(e.to_string()))?;
-            let excitation = match hv.excitation.as_deref() {
-                None | Some("total") => ExcitationKind::Total,
-                Some("froude-krylov") => ExcitationKind::FroudeKrylov,
-                Some("scattering") => ExcitationKind::Scattering,
-                Some(o) => {
-                    return Err(cx.err(
-                        h,
-                        format!("hydro '{name}': excitation = '{o}' is not one of total, froude-krylov, scattering"),
-                    ))
-                }
-            };
             let p = resolve(file);
             let opts = wec_hydro::formats::ReadOptions {
                 density,
@@ -511,22 +511,6 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
             };
             let rho =
                 positive(&format!("hydro '{name}' density"), rho).map_err(|e| at(e.to_string()))?;
-            let excitation = match hv.excitation.as_deref() {
-                None | Some("total") => ExcitationKind::Total,
-                Some("froude-krylov") => ExcitationKind::FroudeKrylov,
-                Some("scattering") => ExcitationKind::Scattering,
-                Some(o) => {
-                    return Err(cx.err(
-                        h,
-                        format!("hydro '{name}': excitation = '{o}' is not one of total, froude-krylov, scattering"),
-                    ))
-                }
-            };
-            let gravity = hv
-                .gravity
-                .map(|g| positive(&format!("hydro '{name}' gravity"), g))
-                .transpose()
-                .map_err(|e| at(e.to_string()))?;
             let p = resolve(prefix);
             let d = read_wamit_with(
                 &p,

@@ -356,13 +356,7 @@ pub fn simulate_shared(
     let n = asm.n_dofs();
     let nonlinear = (0..case.ptos.len()).find(|&p| case.ptos[p].kind != PtoKind::Linear);
     let hydraulic = nonlinear.filter(|&p| matches!(case.ptos[p].kind, PtoKind::Hydraulic(_)));
-    let mut c = DMatrix::<f64>::zeros(n, n);
-    let mut k = DMatrix::<f64>::zeros(n, n);
-    for p in &sys.ptos {
-        let eet = &p.direction * p.direction.transpose();
-        c += &eet * p.damping;
-        k += &eet * p.stiffness;
-    }
+    let (mut c, k) = wec_freq::pto_matrices(&sys.ptos, n, None);
     let mooring_damped = sys.mooring_damping.iter().any(|&x| x != 0.0);
     c += &sys.mooring_damping;
     let linear_active = c.iter().chain(k.iter()).any(|&x| x != 0.0);
@@ -607,8 +601,7 @@ fn pto_set(case: &Case, wave: &WaveInput, ts: &TimeSettings) -> Result<PtoSet> {
     let mut set = PtoSet::new(n);
     for (p, lp) in sys.ptos.iter().enumerate() {
         let dir: Vec<f64> = lp.direction.iter().copied().collect();
-        let eet = &lp.direction * lp.direction.transpose();
-        let linear = LinearPto::new(&eet * lp.damping, &eet * lp.stiffness)?;
+        let linear = LinearPto::from_ptos(std::slice::from_ref(lp), n, None)?;
         let has_linear = lp.damping != 0.0 || lp.stiffness != 0.0;
         let mut base: Box<dyn Pto> = match &case.ptos[p].kind {
             PtoKind::Linear => Box::new(linear),

@@ -125,6 +125,47 @@ pub struct LinearPto {
     pub stiffness: f64,
 }
 
+/// The impedance matrix (3.18; (3.74)–(3.75) for several bodies)
+/// `Z(ω) = −ω² M + iω C + K` [N/m, N, N·m/rad], with `M` the total inertia (body, extra and
+/// added mass A(ω)), `C` the total linear damping (radiation B(ω), PTOs, moorings) and `K` the
+/// total stiffness (hydrostatic, PTOs, moorings). The one impedance of the project: the
+/// frequency domain ([`Device::impedance`]) and the time domain's frequency-domain comparison
+/// (`wec_time::freq`) both call it.
+pub fn impedance_matrix(
+    omega: f64,
+    mass: &DMatrix<f64>,
+    damping: &DMatrix<f64>,
+    stiffness: &DMatrix<f64>,
+) -> DMatrix<Complex64> {
+    let w2 = omega * omega;
+    DMatrix::from_fn(mass.nrows(), mass.ncols(), |i, j| {
+        Complex64::new(
+            stiffness[(i, j)] - w2 * mass[(i, j)],
+            omega * damping[(i, j)],
+        )
+    })
+}
+
+/// The damping and stiffness matrices `(Σ C_p e_p e_pᵀ, Σ K_p e_p e_pᵀ)` (n × n) of a set of
+/// linear PTOs (3.12, 3.70), leaving out the PTO of index `skip` if given.
+pub fn pto_matrices(
+    ptos: &[LinearPto],
+    n: usize,
+    skip: Option<usize>,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut c = DMatrix::zeros(n, n);
+    let mut k = DMatrix::zeros(n, n);
+    for (i, p) in ptos.iter().enumerate() {
+        if Some(i) == skip {
+            continue;
+        }
+        let eet = &p.direction * p.direction.transpose();
+        c += &eet * p.damping;
+        k += &eet * p.stiffness;
+    }
+    (c, k)
+}
+
 impl LinearPto {
     /// A PTO between DOF `dof` (0-based, of `n`) and the ground.
     pub fn on_dof(name: &str, n: usize, dof: usize, damping: f64, stiffness: f64) -> Self {
@@ -275,24 +316,13 @@ impl<'a> Device<'a> {
 
     /// The impedance without the PTOs listed in `skip` (indices).
     fn impedance_skipping(&self, omega: f64, skip: Option<usize>) -> DMatrix<Complex64> {
-        let w2 = omega * omega;
         let a = self.hydro.added_mass(omega);
         let b = self.hydro.radiation_damping(omega);
         let m = self.hydro.mass() + &self.extra_mass + a;
-        let mut c = b + &self.mooring_damping;
-        let mut k = self.hydro.hydrostatic_stiffness() + &self.mooring_stiffness;
-        for (i, p) in self.ptos.iter().enumerate() {
-            if Some(i) == skip {
-                continue;
-            }
-            let eet = &p.direction * p.direction.transpose();
-            c += &eet * p.damping;
-            k += &eet * p.stiffness;
-        }
-        let n = self.n();
-        DMatrix::from_fn(n, n, |i, j| {
-            Complex64::new(k[(i, j)] - w2 * m[(i, j)], omega * c[(i, j)])
-        })
+        let (cp, kp) = pto_matrices(&self.ptos, self.n(), skip);
+        let c = b + &self.mooring_damping + cp;
+        let k = self.hydro.hydrostatic_stiffness() + &self.mooring_stiffness + kp;
+        impedance_matrix(omega, &m, &c, &k)
     }
 
     /// The impedance matrix `Z(ω)` (see the crate docs; (3.18), (3.74–3.75)).

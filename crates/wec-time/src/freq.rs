@@ -2,7 +2,8 @@
 //! a time-domain run (MODEL.md §2, §4, §6; (3.18), (3.30), (3.63)–(3.64), (3.74)–(3.77)).
 //!
 //! For each component `(ω_i, F_i)` with `F_i = Γ(ω_i, β) A_i e^{iφ_i}` the response is
-//! `X_i = Z(ω_i)⁻¹ F_i`, `Z = −ω²(M + A(ω)) + iω(B(ω) + C) + (K_h + K)`, and the mean PTO
+//! `X_i = Z(ω_i)⁻¹ F_i`, `Z = −ω²(M + A(ω)) + iω(B(ω) + C) + (K_h + K)` (the project's one
+//! impedance, [`wec_freq::impedance_matrix`]), and the mean PTO
 //! power is `P = ½ Σ_i ω_i² Re(X_iᴴ C X_i)` — (3.30) for one component, (3.63) for many,
 //! (3.77) for a PTO between two bodies.
 
@@ -47,13 +48,12 @@ impl FrequencyPoint {
         k: &DMatrix<f64>,
     ) -> Result<DVector<Complex64>, TimeError> {
         let w = self.omega;
-        let n = self.force.len();
-        let z = DMatrix::from_fn(n, n, |i, j| {
-            Complex64::new(
-                -w * w * (mass[(i, j)] + self.added_mass[(i, j)]) + stiffness[(i, j)] + k[(i, j)],
-                w * (self.damping[(i, j)] + c[(i, j)]),
-            )
-        });
+        let z = wec_freq::impedance_matrix(
+            w,
+            &(mass + &self.added_mass),
+            &(&self.damping + c),
+            &(stiffness + k),
+        );
         z.lu().solve(&self.force).ok_or_else(|| {
             TimeError::Invalid(format!(
                 "the frequency-domain system is singular at ω = {w} rad/s"

@@ -161,7 +161,9 @@ pub trait Pto: Send + Sync {
     }
 }
 
-/// Linear PTO `f_PTO = −C ξ' − K ξ` (3.12; several DOFs and relative motion (3.70)).
+/// Linear PTO `f_PTO = −C ξ' − K ξ` (3.12; several DOFs and relative motion (3.70)): the
+/// matrix form, over all DOFs, of a set of the project's linear PTOs
+/// ([`wec_freq::LinearPto`], one direction with its C and K each; [`LinearPto::from_ptos`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinearPto {
     /// Damping matrix `C` [kg/s, …], `n × n`.
@@ -191,6 +193,21 @@ impl LinearPto {
             return Err(TimeError::Invalid("PTO C and K must be finite".into()));
         }
         Ok(LinearPto { damping, stiffness })
+    }
+
+    /// The matrices `(Σ C_p e_p e_pᵀ, Σ K_p e_p e_pᵀ)` of linear PTOs on `n` DOFs (the same
+    /// sum the frequency domain uses, [`wec_freq::pto_matrices`]), plus an extra damping
+    /// matrix (moorings; `None` for none).
+    pub fn from_ptos(
+        ptos: &[wec_freq::LinearPto],
+        n: usize,
+        extra_damping: Option<&DMatrix<f64>>,
+    ) -> Result<Self, TimeError> {
+        let (mut c, k) = wec_freq::pto_matrices(ptos, n, None);
+        if let Some(d) = extra_damping {
+            c += d;
+        }
+        Self::new(c, k)
     }
 
     /// Single-DOF PTO: damping `c` [kg/s] (≥ 0) and spring `k` [N/m] (any sign).
