@@ -95,3 +95,21 @@ def test_long_calls_release_the_gil():
     # A thread blocked on the GIL for the whole run would tick at most a couple of times;
     # free, it ticks every ~5 ms of the run (the 2-hour run takes ~0.2 s here).
     assert len(during) >= min(5, 0.2 * (t1 - t0) / 0.005), (t1 - t0, len(during))
+
+
+def test_ctrl_c_interrupts_a_long_run():
+    """SIGINT during a run raises KeyboardInterrupt at once: the calling thread waits with the
+    GIL released and checks for signals every 50 ms (the run itself, 20 h of simulated time,
+    takes ~0.9 s here; it finishes in the background and is dropped)."""
+    import os
+    import signal
+
+    timer = threading.Timer(0.15, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = _time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        wec.time(radius=5, spectrum="pm", hs=2, te=9, damping=4e5, duration=72000, record_every=50)
+    elapsed = _time.perf_counter() - t0
+    timer.join()
+    # Interrupted within a few polling periods of the signal, well before the run's end.
+    assert elapsed < 0.15 + 0.3, elapsed
