@@ -34,6 +34,8 @@ pub struct HeatMap {
     pub text_scale: (f64, usize),
     /// A field `[row][column]` at the bin centres to contour, its levels and a note on them.
     pub contours: Option<(Vec<Vec<f64>>, Vec<f64>, String)>,
+    /// Bins drawn grey with a cross (e.g. failed runs), `[row][column]`, and their note.
+    pub marked: Option<(Vec<Vec<bool>>, String)>,
     /// Pixel size.
     pub size: (u32, u32),
 }
@@ -165,6 +167,22 @@ impl HeatMap {
                             .map_err(err)?;
                         }
                     }
+                    None if self
+                        .marked
+                        .as_ref()
+                        .is_some_and(|(m, _)| m.get(i).and_then(|r| r.get(j)) == Some(&true)) =>
+                    {
+                        root.draw(&Rectangle::new(r, RGBColor(200, 200, 200).filled()))
+                            .map_err(err)?;
+                        let st = RGBColor(120, 120, 120).stroke_width(s.round().max(1.0) as u32);
+                        root.draw(&PathElement::new(vec![r[0], r[1]], st))
+                            .map_err(err)?;
+                        root.draw(&PathElement::new(
+                            vec![(r[0].0, r[1].1), (r[1].0, r[0].1)],
+                            st,
+                        ))
+                        .map_err(err)?;
+                    }
                     None => {
                         root.draw(&Rectangle::new(r, grid.stroke_width(1)))
                             .map_err(err)?;
@@ -264,6 +282,14 @@ impl HeatMap {
             ))
             .map_err(err)?;
         }
+        if let Some((_, n)) = &self.marked {
+            root.draw(&Text::new(
+                n.clone(),
+                ip(x1, h - 8.0 * s),
+                text_style(fs * 0.95, RGBColor(90, 90, 90), HPos::Right, VPos::Bottom),
+            ))
+            .map_err(err)?;
+        }
         // Colour bar.
         let (cx0, cx1) = (x1 + 24.0 * s, x1 + 44.0 * s);
         let n = 120;
@@ -332,11 +358,27 @@ impl HeatMap {
 /// year) as contours at the 1–2–5 levels between a twentieth of its maximum and its maximum.
 pub fn power_matrix(r: &wec_case::sweep::SweepResult, size: (u32, u32)) -> HeatMap {
     let pm = &r.power_matrix;
+    // The occurrence of every cell, failed or not.
     let occ: Vec<Vec<f64>> = pm
         .occurrence
         .iter()
-        .map(|row| row.iter().map(|x| 100.0 * x.unwrap_or(0.0)).collect())
+        .enumerate()
+        .map(|(i, row)| {
+            row.iter()
+                .enumerate()
+                .map(|(j, x)| {
+                    let f = pm.failed.get(i).and_then(|r| r.get(j)).copied().flatten();
+                    100.0 * (x.unwrap_or(0.0) + f.unwrap_or(0.0))
+                })
+                .collect()
+        })
         .collect();
+    let marked: Vec<Vec<bool>> = pm
+        .failed
+        .iter()
+        .map(|row| row.iter().map(|x| x.is_some()).collect())
+        .collect();
+    let any_failed = marked.iter().flatten().any(|&b| b);
     let max = occ.iter().flatten().fold(0.0f64, |m, &v| m.max(v));
     let mut levels: Vec<f64> = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
         .into_iter()
@@ -374,6 +416,15 @@ pub fn power_matrix(r: &wec_case::sweep::SweepResult, size: (u32, u32)) -> HeatM
         values: pm.mean_power.clone(),
         text_scale: (1e-3, 0),
         contours: (!levels.is_empty()).then_some((occ, levels, note)),
+        marked: any_failed.then(|| {
+            (
+                marked,
+                format!(
+                    "grey: runs failed ({} % of the year)",
+                    fmt_fixed(100.0 * r.failed_weight, 1)
+                ),
+            )
+        }),
         size,
     }
 }

@@ -804,6 +804,9 @@ pub struct PowerMatrix {
     pub capture_length: Vec<Vec<Option<f64>>>,
     /// Weight-averaged energy flux J [W/m].
     pub energy_flux: Vec<Vec<Option<f64>>>,
+    /// The weight of the bin's failed cells, where it has any.
+    #[serde(default)]
+    pub failed: Vec<Vec<Option<f64>>>,
 }
 
 /// The result of a sweep (or of a shard of one).
@@ -826,6 +829,7 @@ pub struct SweepResult {
     /// Cells that failed.
     pub failed: usize,
     /// Their total weight (fraction of the year).
+    #[serde(default)]
     pub failed_weight: f64,
     /// The power matrix.
     pub power_matrix: PowerMatrix,
@@ -862,11 +866,13 @@ impl SweepResult {
         let mut w = vec![vec![0.0f64; nt]; nh];
         let mut sums = vec![vec![[0.0f64; 4]; nt]; nh]; // Σ wP, Σ wL, Σ wJ, count
         let mut plain = vec![vec![[0.0f64; 3]; nt]; nh]; // Σ P, Σ L, Σ J (zero-weight bins)
+        let mut failed_w = vec![vec![None::<f64>; nt]; nh];
         for c in &cells {
             let (Some(i), Some(j)) = (table::bin_of(&he, c.hs), table::bin_of(&te, c.te)) else {
                 continue;
             };
             let (Some(p), Some(l)) = (c.mean_power, c.capture_length) else {
+                *failed_w[i][j].get_or_insert(0.0) += c.weight;
                 continue;
             };
             w[i][j] += c.weight;
@@ -909,6 +915,7 @@ impl SweepResult {
                         .collect()
                 })
                 .collect(),
+            failed: failed_w,
             hs_edges: he,
             te_edges: te,
         };

@@ -196,7 +196,9 @@ fn read_sweep(path: &std::path::Path) -> Option<wec_case::sweep::SweepResult> {
     if !text.contains("\"power_matrix\"") {
         return None;
     }
-    serde_json::from_str(&text).ok()
+    let r: wec_case::sweep::SweepResult = serde_json::from_str(&text).ok()?;
+    // The aggregates from the cells, by this version's rules.
+    Some(wec_case::sweep::SweepResult::assemble(r.meta, r.cells))
 }
 
 /// `wec plot SWEEP.json`: the power matrix as a heat map with occurrence contours.
