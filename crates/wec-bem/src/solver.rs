@@ -333,18 +333,52 @@ struct RankineCache {
     d: Vec<Mat<f64>>,
 }
 
+/// Largest number of frequencies of one [`solve`] (a run of more would take hours with no
+/// end in sight; split the list into several runs).
+pub const MAX_FREQUENCIES: usize = 2000;
+/// Largest number of wave headings of one [`solve`].
+pub const MAX_HEADINGS: usize = 360;
+
 /// Solve the radiation (all active DOFs) and diffraction (all headings) problems at the
 /// angular frequencies `omegas` [rad/s] (any order; output ascending), in parallel over
 /// frequencies.
 ///
 /// Errors: an invalid mesh (open, inward normals, above the water, outside the stored
-/// symmetric region), a frequency ≤ 0 or non-finite, duplicated frequencies, invalid options,
-/// or a singular system.
+/// symmetric region), a frequency ≤ 0 or non-finite, duplicated frequencies, more than
+/// [`MAX_FREQUENCIES`] frequencies or [`MAX_HEADINGS`] headings, invalid options, or a
+/// singular system.
 pub fn solve(
     problem: &Problem,
     omegas: &[f64],
     options: &SolverOptions,
 ) -> Result<BemResults, BemError> {
+    solve_with_progress(problem, omegas, options, &|_, _| {})
+}
+
+/// As [`solve`], calling `progress(done, total)` after each frequency is solved (from the
+/// worker threads, in completion order), so that a long run can show it is moving.
+pub fn solve_with_progress(
+    problem: &Problem,
+    omegas: &[f64],
+    options: &SolverOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<BemResults, BemError> {
+    if omegas.len() > MAX_FREQUENCIES {
+        return Err(BemError::out_of_range(
+            "omega",
+            format!("{} frequencies", omegas.len()),
+            &format!(
+                "at most {MAX_FREQUENCIES} frequencies per run (split the list into several runs)"
+            ),
+        ));
+    }
+    if options.headings.len() > MAX_HEADINGS {
+        return Err(BemError::out_of_range(
+            "headings",
+            format!("{} headings", options.headings.len()),
+            &format!("at most {MAX_HEADINGS} headings per run"),
+        ));
+    }
     let opts = validate_options(options)?;
     let mut omega: Vec<f64> = Vec::with_capacity(omegas.len());
     for (i, &w) in omegas.iter().enumerate() {
@@ -387,9 +421,16 @@ pub fn solve(
 
     let t0 = Instant::now();
     let par_inner = omega.len() < rayon::current_num_threads();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = omega.len();
     let per_freq: Vec<FreqResult> = omega
         .par_iter()
-        .map(|&w| solve_frequency(&geo, &cache, &normals, &dofs, w, &opts, par_inner))
+        .map(|&w| {
+            let r = solve_frequency(&geo, &cache, &normals, &dofs, w, &opts, par_inner);
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(k, total);
+            r
+        })
         .collect::<Result<_, _>>()?;
     let seconds_per_frequency = t0.elapsed().as_secs_f64() / omega.len() as f64;
     let t_limits = Instant::now();
@@ -1509,7 +1550,10 @@ fn solve_frequency(
     let phi = fac.solve(geo, &proj);
     let t3 = Instant::now();
     if std::env::var_os("WEC_BEM_PROFILE").is_some() {
-        eprintln!(
+        use std::io::Write;
+        // A profile line; a full or closed stderr is ignored (eprintln! would panic).
+        let _ = writeln!(
+            std::io::stderr(),
             "omega {omega:.3} assemble {:?} factor {:?} solve {:?}",
             t1 - t0,
             t2 - t1,

@@ -6,9 +6,11 @@
 //! **The sea over one repeat period.** A regular wave is periodic with its own period. An
 //! irregular sea is periodic only when every component sits on a multiple `k Δω` of the
 //! spacing; the chapter's grid `0.1√6 + i·0.01` rad/s deliberately is not. Such a sea is
-//! re-discretised ([`periodic_components`]): the same spectrum, spacing, seed and heading on
-//! `ω_k = k Δω` for the `k` whose frequency lies in the band `[ω_0 − Δω/2, ω_N−1 + Δω/2]`,
-//! repeat period `2π/Δω`, with a warning. The frequency-domain and time-domain results of an
+//! re-discretised ([`periodic_components`]): the same spectrum, seed and heading on
+//! `ω_k = k Δω'` for the `k` whose frequency lies in the band `[ω_0 − Δω/2, ω_N−1 + Δω/2]`,
+//! with `Δω' = max(Δω, ω_max/64)` (at most 64 harmonics: the QP stays small, a second or
+//! less, and the sea's mean power is a quadrature of the same spectrum), repeat period
+//! `2π/Δω'`, with a warning. A sea given on a periodic grid is used as it is. The frequency-domain and time-domain results of an
 //! optimal-control case are both for that sea.
 //!
 //! **Results** ([`ControlOutcome`], [`stats`]): per DOF the largest |displacement| over the
@@ -27,6 +29,10 @@ use crate::model::Case;
 use crate::run::{PtoExtra, Stats};
 
 type Result<T> = std::result::Result<T, CaseError>;
+
+/// Highest harmonic of an irregular sea re-discretised for optimal control
+/// ([`periodic_components`]): the spacing is coarsened to at least `ω_max / 64`.
+pub const MAX_REDISCRETISED_HARMONICS: usize = 64;
 
 /// Fixed-point tolerance of the drag linearisation around the optimal motion (relative change
 /// of the equivalent damping).
@@ -146,6 +152,10 @@ pub fn periodic_components(sea: &SeaState) -> Result<(WaveComponents, Option<Str
             if periodic {
                 return Ok((components.clone(), None));
             }
+            // The spacing of the periodic grid: the sea's, coarsened so that the band's top
+            // is at most harmonic MAX_REDISCRETISED_HARMONICS (the QP's size and time grow
+            // with the number of harmonics; the mean power of a sea barely depends on Δω).
+            let dw = dw.max(d.omega_max() / MAX_REDISCRETISED_HARMONICS as f64);
             let k_lo = ((d.omega_min() / dw) - 1e-9).ceil().max(1.0);
             let k_hi = ((d.omega_max() / dw) + 1e-9).floor();
             if k_hi < k_lo {

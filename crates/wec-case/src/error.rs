@@ -63,6 +63,16 @@ impl CaseError {
     }
 }
 
+/// A rule of `wec_hydro::validate` about the settings of a case (coverage of the sea state,
+/// total stiffness) as a case error without the "invalid hydrodynamic data" prefix: the data
+/// are fine, the settings are not.
+pub fn settings_error(e: wec_hydro::HydroError) -> CaseError {
+    match e {
+        wec_hydro::HydroError::Invalid(m) => CaseError::Invalid(m),
+        other => CaseError::Hydro(other),
+    }
+}
+
 /// Add context to a result.
 pub trait Context<T> {
     /// Wrap the error with `context`.

@@ -339,14 +339,12 @@ impl Case {
     /// reactive optimisation only in a regular wave, nonlinear PTOs only in the time domain
     /// and at most one of them.
     pub fn check(&self) -> Result<(), CaseError> {
-        let (lo, hi) = self.system.assembly.omega_range();
-        for w in self.sea.frequencies() {
-            if w < lo * (1.0 - 1e-9) || w > hi * (1.0 + 1e-9) {
-                return Err(CaseError::Invalid(format!(
-                    "wave frequency {w:.6} rad/s lies outside the hydrodynamic data ({lo} to {hi} rad/s)"
-                )));
-            }
-        }
+        // The one coverage rule of every door (wec_hydro::validate).
+        let f = self.sea.frequencies();
+        let w_lo = f.iter().copied().fold(f64::INFINITY, f64::min);
+        let w_hi = f.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        wec_hydro::validate::check_coverage(&self.system.assembly, w_lo, w_hi, "the sea state")
+            .map_err(crate::error::settings_error)?;
         if !self.sea.is_regular()
             && self
                 .ptos

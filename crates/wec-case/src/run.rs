@@ -367,6 +367,7 @@ pub fn simulate_shared(
         ));
     }
     let config = sim_config(case, ts, hydraulic.is_some(), elements);
+    check_total_stiffness(case, &k)?;
     let computed;
     let memory = match memory {
         Some(m) => m,
@@ -481,6 +482,24 @@ fn sim_config(case: &Case, ts: &TimeSettings, hydraulic: bool, elements: bool) -
     }
 }
 
+/// The time domain's stability rule of every door ([`wec_hydro::validate::check_total_stiffness`]):
+/// on each DOF the hydrostatic stiffness plus the PTO springs `k_pto` (n × n, chosen
+/// coefficients) and the mooring springs must not be negative.
+fn check_total_stiffness(case: &Case, k_pto: &DMatrix<f64>) -> Result<()> {
+    let sys = &case.system;
+    let asm = &sys.assembly;
+    let n = asm.n_dofs();
+    let extra: Vec<f64> = (0..n)
+        .map(|i| k_pto[(i, i)] + sys.mooring_stiffness[(i, i)])
+        .collect();
+    wec_hydro::validate::check_total_stiffness(
+        &asm.hydrostatic_stiffness(),
+        &extra,
+        &asm.dof_labels(),
+    )
+    .map_err(crate::error::settings_error)
+}
+
 /// Replay an optimal control in the time domain (3.52): each PTO's optimal force, played
 /// open loop along its direction ([`PrescribedForcePto`], ramped with the excitation), the
 /// mooring dampers and the drag force, in the periodic sea the control was solved for; each
@@ -498,6 +517,7 @@ pub fn simulate_control(
     let asm = &sys.assembly;
     let n = asm.n_dofs();
     let config = sim_config(case, ts, false, true);
+    check_total_stiffness(case, &DMatrix::zeros(n, n))?;
     let computed;
     let memory = match memory {
         Some(m) => m,

@@ -6,6 +6,15 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 pub use wec_waves::range::{finite, non_negative, positive};
 
+/// Write a progress or status line to stderr, ignoring a failure to do so (a full or closed
+/// stderr must not abort a run: `eprint!` would panic).
+pub fn progress(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut e = std::io::stderr().lock();
+    let _ = e.write_fmt(args);
+    let _ = e.flush();
+}
+
 /// Parse a comma-separated list of positive finite numbers (`"0.1,0.2, 0.5"`).
 pub fn positive_list(flag: &str, s: &str) -> Result<Vec<f64>> {
     let items: Vec<&str> = s

@@ -315,3 +315,33 @@ fn time_domain_replay_of_the_example_within_one_percent() {
     let x = num(&r["bodies"]["body"]["heave_amplitude"]);
     assert!((x - 1.0).abs() < 0.01, "{x}");
 }
+
+/// The RM3 WAMIT data through `--hydro` (the float's heave): accepted although the spar's yaw
+/// damping is BEM noise of either sign (~10⁻¹¹, a negligible DOF, not a sign error); the
+/// unconstrained optimal control equals the reactive optimum, a 1 m stroke limit is active.
+#[test]
+fn rm3_wamit_door() {
+    let data = repo("data/rm3/rm3.out");
+    let base = [
+        "freq",
+        "--hydro",
+        &data,
+        "--period",
+        "8",
+        "--amplitude",
+        "1",
+        "--json",
+    ];
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        json_of(&a)
+    };
+    let reactive = with(&["--optimize", "damping,stiffness"]);
+    let free = with(&["--control", "optimal"]);
+    let p = num(&free["power"]);
+    assert!((p / num(&reactive["power"]) - 1.0).abs() < 1e-6, "{p}");
+    let lim = with(&["--control", "optimal", "--max-stroke", "1"]);
+    assert_eq!(lim["control"]["constraints_active"]["stroke"], true);
+    assert!(num(&lim["power"]) < p);
+}

@@ -1,8 +1,9 @@
-//! A short fuzzing run over every file reader (issue 11): seeds from the repository's real
-//! files, mutations from `fuzz_support/engine.rs`; no panic, no input slower than 5 s, no
-//! single allocation above 256 MiB (the capped allocator aborts the test binary). About
-//! 20 s in CI; the long run is `cargo run --release -p wec-cli --example fuzz -- 1000000`
-//! (docs/reliability.md).
+//! A short fuzzing run over every file reader and the case TOML (issue 11): seeds from the
+//! repository's real files, mutations from `fuzz_support/engine.rs`; no panic, no input
+//! slower than 5 s, no single allocation above 256 MiB (the capped allocator aborts the test
+//! binary); and over the command-line layer (the `wec` binary on mutated argument lists: no
+//! panic, abort or signal, none past 20 s). About 30 s in CI; the long run is `cargo run
+//! --release -p wec-cli --example fuzz -- 1000000` (docs/reliability.md).
 
 #[path = "fuzz_support/engine.rs"]
 mod engine;
@@ -46,5 +47,29 @@ fn readers_survive_mutated_inputs() {
         );
     }
     eprintln!("{}", report.join("\n"));
+    let _ = std::fs::remove_dir_all(&work);
+}
+
+#[test]
+fn command_line_survives_mutated_arguments() {
+    let iterations: u64 = std::env::var("WEC_FUZZ_CLI_ITERATIONS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(150);
+    let work = std::env::temp_dir().join(format!("wec-fuzz-cli-{}", std::process::id()));
+    let cfg = engine::Config {
+        iterations,
+        seed: 16,
+        slow_seconds: 20.0,
+        failure_dir: work.join("failures"),
+    };
+    let mut t = engine::cli_target(env!("CARGO_BIN_EXE_wec").into(), &work.join("run"), 25.0);
+    let o = engine::fuzz(&mut t, &cfg);
+    eprintln!(
+        "cli-args: {} inputs, {} accepted, {} panics, {} slow (slowest {:.3} s)",
+        o.inputs, o.accepted, o.panics, o.slow, o.slowest
+    );
+    assert!(o.accepted >= t.seeds.len() as u64, "seeds refused: {o:?}");
+    assert_eq!(o.panics + o.slow, 0, "failures {:?}", o.failures);
     let _ = std::fs::remove_dir_all(&work);
 }

@@ -580,3 +580,327 @@ fn bem_plate_default_symmetry_works() {
     // The symmetry reduction is exact up to round-off (tolerance as in tests/bem.rs).
     assert!(s > 0.0 && ((s - f) / f).abs() < 1e-6, "{s} vs {f}");
 }
+
+fn repo_file(p: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(p)
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+/// Issue 11, 6: every door applies the one coverage rule and the one stiffness rule of
+/// `wec_hydro::validate` (through `wec_case`): `wec time --hydro ex33-a5.json --period 20`
+/// is refused like `wec freq`, and a negative total stiffness is refused before the run.
+#[test]
+fn every_door_validates_coverage_and_total_stiffness_the_same() {
+    let data = repo_file("examples/data/ex33-a5.json");
+    let wave = ["--period", "20", "--amplitude", "1", "--damping", "1e5"];
+    let needle = "the sea state needs ω = 0.3141592653589793 rad/s (T = 20 s), outside the data's frequencies";
+    for cmd in ["freq", "time"] {
+        let mut a = vec![cmd, "--hydro", &data];
+        a.extend_from_slice(&wave);
+        assert_error(&a, needle);
+    }
+    let d = tmpdir("coverage");
+    let case = d.join("case.toml");
+    fs::write(
+        &case,
+        format!(
+            "[hydro.e]\njson = {data:?}\n\n[[body]]\nname = \"float\"\nhydro = \"e\"\nsource_body = 1\n\n[[pto]]\nname = \"p\"\nbody = \"float\"\ndamping = 1e5\n\n[waves]\nkind = \"regular\"\nperiod = 20.0\namplitude = 1.0\n"
+        ),
+    )
+    .unwrap();
+    assert_error(&["run", s(&case)], needle);
+    // Total stiffness 7.90e5 − 1e6 < 0: refused before the run, in wec time and wec run.
+    let k = "total stiffness of heave is 7.8974e5 (hydrostatic) + -1.0000e6 (PTO/mooring) = -2.1026e5 < 0";
+    let t0 = std::time::Instant::now();
+    assert_error(
+        &[
+            "time",
+            "--radius",
+            "5",
+            "--period",
+            "9",
+            "--amplitude",
+            "1",
+            "--damping",
+            "1e5",
+            "--stiffness",
+            "-1e6",
+            "--duration",
+            "600",
+        ],
+        k,
+    );
+    fs::write(
+        &case,
+        "[hydro.h]\nhemisphere = { radius = 5.0 }\n\n[[body]]\nname = \"b\"\nhydro = \"h\"\n\n[[pto]]\nname = \"p\"\nbody = \"b\"\ndamping = 1e5\nstiffness = -1e6\n\n[waves]\nkind = \"regular\"\nperiod = 9.0\namplitude = 1.0\n\n[analysis]\ndomain = \"time\"\nduration = 600.0\n",
+    )
+    .unwrap();
+    assert_error(&["run", s(&case)], "total stiffness of heave is 7.8974e5");
+    assert!(t0.elapsed().as_secs_f64() < 10.0);
+    fs::remove_dir_all(&d).unwrap();
+}
+
+/// Issue 11, 6: `--mode` on the hemisphere (which heaves only) is an error in every door;
+/// a ramp longer than the run is an error in every door (flags, hydraulic flags, case).
+#[test]
+fn inapplicable_mode_and_long_ramp_are_errors_in_every_door() {
+    let base = [
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--damping",
+        "1e5",
+    ];
+    for cmd in ["freq", "time"] {
+        let mut a = vec![cmd];
+        a.extend_from_slice(&base);
+        a.extend_from_slice(&["--mode", "pitch"]);
+        assert_error(&a, "--mode = 'pitch' needs --hydro FILE");
+    }
+    let mut a = vec!["time"];
+    a.extend_from_slice(&base);
+    a.extend_from_slice(&["--ramp", "700", "--duration", "600"]);
+    assert_error(&a, "--ramp = 700 s must be shorter than duration = 600 s");
+    assert_error(
+        &[
+            "time",
+            "--radius",
+            "5",
+            "--period",
+            "9",
+            "--amplitude",
+            "1",
+            "--pto",
+            "hydraulic",
+            "--ram-area",
+            "0.01767",
+            "--gas-mass-hp",
+            "150",
+            "--gas-mass-lp",
+            "30",
+            "--gas-volume",
+            "5.17",
+            "--control-g",
+            "0.6e-6",
+            "--ramp",
+            "700",
+            "--duration",
+            "600",
+        ],
+        "--ramp = 700 s must be shorter than duration = 600 s",
+    );
+    let d = tmpdir("ramp");
+    let case = d.join("case.toml");
+    fs::write(
+        &case,
+        "[hydro.h]\nhemisphere = { radius = 5.0 }\n\n[[body]]\nname = \"b\"\nhydro = \"h\"\n\n[[pto]]\nname = \"p\"\nbody = \"b\"\ndamping = 1e5\n\n[waves]\nkind = \"regular\"\nperiod = 9.0\namplitude = 1.0\n\n[analysis]\ndomain = \"time\"\nduration = 600.0\nramp = 700.0\n",
+    )
+    .unwrap();
+    assert_error(
+        &["run", s(&case)],
+        "ramp = 700 s must be shorter than duration = 600 s",
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+/// Issue 11, 8: `--max-pressure 0` says so once.
+#[test]
+fn max_pressure_zero_message_is_not_doubled() {
+    let out = wec(&[
+        "time",
+        "--radius",
+        "5",
+        "--period",
+        "9",
+        "--amplitude",
+        "1",
+        "--pto",
+        "hydraulic",
+        "--ram-area",
+        "0.01767",
+        "--gas-mass-hp",
+        "150",
+        "--gas-mass-lp",
+        "30",
+        "--gas-volume",
+        "5.17",
+        "--control-g",
+        "0.6e-6",
+        "--max-pressure",
+        "0",
+        "--duration",
+        "100",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("max-pressure").count(), 1, "{err}");
+    assert_eq!(err.matches("out of range").count(), 1, "{err}");
+}
+
+/// Issue 11, 8: inputs at the edges of f64 (1e308, 1e-308) never give `null` in the JSON:
+/// the wave inputs are refused outside their range (exit 2), every other result is finite.
+#[test]
+fn extreme_inputs_never_give_null_results() {
+    let cases: [&[&str]; 8] = [
+        &["--period", "1e308", "--amplitude", "1", "--damping", "1"],
+        &["--period", "1e-308", "--amplitude", "1", "--damping", "1"],
+        &["--period", "9", "--amplitude", "1e308", "--damping", "1"],
+        &["--period", "9", "--amplitude", "1e-308", "--damping", "1"],
+        &["--period", "9", "--amplitude", "1", "--damping", "1e308"],
+        &[
+            "--period",
+            "9",
+            "--amplitude",
+            "1",
+            "--damping",
+            "1",
+            "--stiffness",
+            "1e308",
+        ],
+        &[
+            "--period",
+            "9",
+            "--amplitude",
+            "1",
+            "--damping",
+            "1",
+            "--density",
+            "1e308",
+        ],
+        &[
+            "--spectrum",
+            "pm",
+            "--hs",
+            "1e308",
+            "--te",
+            "9",
+            "--damping",
+            "1",
+        ],
+    ];
+    for extra in cases {
+        let mut a = vec!["freq", "--radius", "5"];
+        a.extend_from_slice(extra);
+        a.push("--json");
+        let out = wec(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{a:?}: {err}");
+        match out.status.code() {
+            Some(2) => assert!(out.stdout.is_empty()),
+            Some(0) => {
+                let j: serde_json::Value =
+                    serde_json::from_slice(&out.stdout).expect("one JSON object");
+                for k in [
+                    "power",
+                    "displacement_amplitude",
+                    "capture_width",
+                    "max_capture_width",
+                    "wave_power_per_metre",
+                ] {
+                    if let Some(v) = j.get(k) {
+                        assert!(v.is_number(), "{a:?}: {k} = {v}");
+                    }
+                }
+            }
+            c => panic!("{a:?}: exit {c:?}: {err}"),
+        }
+    }
+    assert_error(
+        &[
+            "freq",
+            "--radius",
+            "5",
+            "--period",
+            "1e308",
+            "--amplitude",
+            "1",
+            "--damping",
+            "1",
+        ],
+        "a wave period > 0 and <= 1e5 s",
+    );
+    assert_error(
+        &[
+            "freq",
+            "--radius",
+            "5",
+            "--period",
+            "9",
+            "--amplitude",
+            "1e-308",
+            "--damping",
+            "1",
+        ],
+        "a wave amplitude or height from 1e-6 to 1e4 m",
+    );
+}
+
+/// Issue 11, 7: progress and status lines on stderr ignore a full or closed stderr (no
+/// panic from `eprint!`): `wec figures` on /dev/full and on a pipe closed by its reader.
+#[test]
+fn status_lines_survive_a_full_or_closed_stderr() {
+    let d = tmpdir("stderr");
+    let args = ["figures", "--out", s(&d), "--only", "fig3_08", "--quick"];
+    if let Ok(full) = fs::OpenOptions::new().write(true).open("/dev/full") {
+        let out = Command::new(env!("CARGO_BIN_EXE_wec"))
+            .args(args)
+            .stderr(full)
+            .stdout(Stdio::null())
+            .status()
+            .unwrap();
+        assert_eq!(out.code(), Some(0), "stderr on /dev/full");
+    }
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wec"))
+        .args(args)
+        .stderr(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    assert_eq!(child.wait().unwrap().code(), Some(0), "stderr closed");
+    fs::remove_dir_all(&d).unwrap();
+}
+
+/// Issue 11, 7: 14 000 BEM periods are refused at once with the limit (no hang); a time step
+/// of 2 µs is refused by the convolution's work limit, even when the record interval keeps
+/// the memory small.
+#[test]
+fn bem_period_count_and_tiny_time_steps_are_refused_quickly() {
+    let periods: Vec<String> = (0..14_000)
+        .map(|i| format!("{}", 1.0 + 0.001 * i as f64))
+        .collect();
+    let list = periods.join(",");
+    let t0 = std::time::Instant::now();
+    assert_error(
+        &[
+            "bem", "--body", "cylinder", "--radius", "1", "--draft", "1", "--period", &list,
+        ],
+        "--period = 14000 frequencies is out of range: at most 2000 frequencies per run",
+    );
+    assert_error(
+        &[
+            "time",
+            "--radius",
+            "5",
+            "--period",
+            "9",
+            "--amplitude",
+            "1",
+            "--damping",
+            "1e5",
+            "--dt",
+            "2e-6",
+            "--record-every",
+            "100000",
+        ],
+        "memory-window samples",
+    );
+    assert!(t0.elapsed().as_secs_f64() < 20.0);
+}

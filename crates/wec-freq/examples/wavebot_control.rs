@@ -24,7 +24,10 @@ use wec_waves::components::WaveComponents;
 
 fn main() {
     if let Err(e) = run() {
-        eprintln!("error: {e}");
+        {
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+        }
         std::process::exit(2);
     }
 }
@@ -103,7 +106,10 @@ fn run() -> Result<(), String> {
         setup.push(t.elapsed().as_secs_f64());
         if total.is_empty() {
             for w in pr.warnings() {
-                eprintln!("warning: {w}");
+                {
+                    use std::io::Write as _;
+                    let _ = writeln!(std::io::stderr(), "warning: {w}");
+                }
             }
         }
         let s = pr.solve().map_err(|e| e.to_string())?;

@@ -901,6 +901,10 @@ pub struct PositivityViolation {
     pub value: f64,
 }
 
+/// A DOF's damping peak below this fraction of the largest peak of its kind is negligible
+/// ([`damping_positivity_check`]).
+pub const NEGLIGIBLE_DAMPING: f64 = 1e-6;
+
 /// Result of [`damping_positivity_check`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PositivityReport {
@@ -917,6 +921,11 @@ pub struct PositivityReport {
 /// Passivity check of the damping at `omega` [rad/s]: every `B_jj ≥ 0` (3.17, MODEL.md §2)
 /// within `tolerance` (relative to the DOF's peak `max_ω |B_jj|`, finite and ≥ 0), and the
 /// smallest eigenvalue of the symmetric part of `B`.
+///
+/// A DOF whose peak is below [`NEGLIGIBLE_DAMPING`] of the largest peak of its kind
+/// (translations or rotations) radiates nothing to speak of (the yaw of an axisymmetric
+/// spar: BEM noise of 10⁻¹¹ either sign); its reference is that floor instead, so its noise
+/// is not read as a sign error.
 pub fn damping_positivity_check(
     model: &dyn Hydrodynamics,
     omega: &[f64],
@@ -934,6 +943,24 @@ pub fn damping_positivity_check(
         }
     }
     let smax = s.iter().cloned().fold(0.0, f64::max);
+    // The floor of negligible damping, per kind.
+    let kind_max = |rot: bool| -> f64 {
+        (0..n)
+            .filter(|&i| dofs[i].mode.is_rotation() == rot)
+            .map(|i| s[i])
+            .fold(0.0, f64::max)
+    };
+    let (tmax, rmax) = (kind_max(false), kind_max(true));
+    let reference: Vec<f64> = (0..n)
+        .map(|i| {
+            let k = if dofs[i].mode.is_rotation() {
+                rmax
+            } else {
+                tmax
+            };
+            s[i].max(NEGLIGIBLE_DAMPING * k)
+        })
+        .collect();
     let mut min_diag = f64::INFINITY;
     let mut min_eig = f64::INFINITY;
     let mut violations = Vec::new();
@@ -941,7 +968,7 @@ pub fn damping_positivity_check(
         for i in 0..n {
             let r = if s[i] > 0.0 { m[(i, i)] / s[i] } else { 0.0 };
             min_diag = min_diag.min(r);
-            if m[(i, i)] < -tol * s[i] {
+            if m[(i, i)] < -tol * reference[i] {
                 violations.push(PositivityViolation {
                     omega: w,
                     dof: dofs[i],

@@ -299,9 +299,9 @@ pub fn check_total_stiffness(
         let total = kh + k;
         if total < 0.0 {
             return Err(HydroError::Invalid(format!(
-                "total stiffness of {} is {kh:.6e} (hydrostatic) + {k:.6e} (PTO/mooring) = \
-                 {total:.6e} < 0: the equilibrium is unstable and a time-domain run grows \
-                 without bound; use a total stiffness >= 0",
+                "total stiffness of {} is {kh:.4e} (hydrostatic) + {k:.4e} (PTO/mooring) = \
+                 {total:.4e} < 0: the equilibrium is unstable (a negative stiffness) and a \
+                 time-domain run grows without bound; use a total stiffness >= 0",
                 labels.get(i).map(String::as_str).unwrap_or("DOF")
             )));
         }

@@ -49,13 +49,22 @@ fn run(input: &Path, output: &Path) -> Result<(), String> {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
     if args.len() != 3 {
-        eprintln!("usage: convert_formats IN OUT   (IN: .nc .h5 .json; OUT: .nc .h5 .json)");
+        {
+            use std::io::Write as _;
+            let _ = writeln!(
+                std::io::stderr(),
+                "usage: convert_formats IN OUT   (IN: .nc .h5 .json; OUT: .nc .h5 .json)"
+            );
+        }
         return ExitCode::from(2);
     }
     match run(Path::new(&args[1]), Path::new(&args[2])) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("convert_formats: {e}");
+            {
+                use std::io::Write as _;
+                let _ = writeln!(std::io::stderr(), "convert_formats: {e}");
+            }
             ExitCode::from(2)
         }
     }

@@ -431,7 +431,9 @@ impl Simulation {
                         &format!("≥ the memory window {window} s"),
                     ));
                 }
-                let nw = ((window / dt).round() as usize).max(1);
+                let nw_f = (window / dt).round().max(1.0);
+                check_convolution_cost(steps, nw_f, memory.active_pairs().len(), n, dt)?;
+                let nw = nw_f as usize;
                 let mut s = Vec::with_capacity(3 * (nw + 1));
                 for k in 0..=nw {
                     for c in [0.0, 0.5, 1.0] {
@@ -1663,4 +1665,46 @@ fn dot3(w: &[f64], hv: &[f64]) -> (f64, f64, f64) {
         out[c] = s;
     }
     (out[0], out[1], out[2])
+}
+/// Largest number of multiply-adds of the radiation convolution of one run
+/// (`steps × window samples × 3 × active DOF pairs`): 10¹³, hours at a nanosecond each.
+pub const MAX_CONVOLUTION_WORK: f64 = 1e13;
+
+/// Refuse a convolution that would not finish or not fit: its kernel (three samples per step
+/// of the window, an n × n matrix each, kept twice) within the memory limit and its work
+/// within [`MAX_CONVOLUTION_WORK`]; the message names `dt` and the remedies.
+fn check_convolution_cost(
+    steps: usize,
+    window_samples: f64,
+    pairs: usize,
+    n: usize,
+    dt: f64,
+) -> Result<(), TimeError> {
+    let samples = 3.0 * (window_samples + 1.0);
+    let bytes = samples * (2.0 * (n * n) as f64 * 8.0 + 64.0);
+    wec_waves::limits::check_memory(
+        "the radiation convolution kernel",
+        if bytes.is_finite() && bytes < u64::MAX as f64 {
+            bytes as u64
+        } else {
+            u64::MAX
+        },
+        &format!("{window_samples:.0} window samples at dt = {dt} s, {n} DOFs"),
+    )
+    .map_err(|e| TimeError::Invalid(e.to_string()))?;
+    let work = steps as f64 * samples * pairs.max(1) as f64;
+    if work > MAX_CONVOLUTION_WORK {
+        return Err(TimeError::out_of_range(
+            "dt",
+            dt,
+            &format!(
+                "a time step whose convolution finishes: {steps} steps × {window_samples:.0} \
+                 memory-window samples × 3 × {} DOF pairs = {work:.2e} multiply-adds, above the \
+                 limit of {MAX_CONVOLUTION_WORK:.0e} (hours); use a larger dt, a shorter \
+                 memory window or radiation = state-space",
+                pairs.max(1)
+            ),
+        ));
+    }
+    Ok(())
 }

@@ -54,6 +54,40 @@ pub fn positive(field: &str, v: f64) -> Result<f64, RangeError> {
     }
 }
 
+/// Longest wave period accepted [s]: 10⁵ s (a day and more; beyond every sea, swell or
+/// tide), so that wave power, wavelength and capture width stay finite numbers.
+pub const MAX_WAVE_PERIOD: f64 = 1e5;
+/// Smallest and largest wave amplitude or height accepted [m]: 1 µm to 10 km (outside, the
+/// powers under- or overflow to 0/0 or ∞).
+pub const WAVE_HEIGHT_RANGE: (f64, f64) = (1e-6, 1e4);
+
+/// A wave period [s]: finite, `> 0` and at most [`MAX_WAVE_PERIOD`].
+pub fn wave_period(field: &str, v: f64) -> Result<f64, RangeError> {
+    if v.is_finite() && v > 0.0 && v <= MAX_WAVE_PERIOD {
+        Ok(v)
+    } else {
+        Err(RangeError::new(
+            field,
+            v,
+            &format!("a wave period > 0 and <= {MAX_WAVE_PERIOD:e} s"),
+        ))
+    }
+}
+
+/// A wave amplitude or height [m] within [`WAVE_HEIGHT_RANGE`].
+pub fn wave_height(field: &str, v: f64) -> Result<f64, RangeError> {
+    let (lo, hi) = WAVE_HEIGHT_RANGE;
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(RangeError::new(
+            field,
+            v,
+            &format!("a wave amplitude or height from {lo:e} to {hi:e} m"),
+        ))
+    }
+}
+
 /// A finite number `≥ 0`.
 pub fn non_negative(field: &str, v: f64) -> Result<f64, RangeError> {
     if v.is_finite() && v >= 0.0 {

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use crate::components::{discretise, Discretisation, WaveComponents};
 use crate::dispersion::regular_wave_power;
 use crate::error::WavesError;
-use crate::range::{finite, positive};
+use crate::range::{finite, wave_height, wave_period};
 use crate::spectrum::{Bretschneider, Jonswap, PiersonMoskowitz, Spectrum, Tabulated};
 use crate::Depth;
 
@@ -49,6 +49,18 @@ pub enum SpectrumSpec {
 impl SpectrumSpec {
     /// The validated spectrum.
     pub fn build(&self) -> Result<Arc<dyn Spectrum>, WavesError> {
+        // Sea-state parameters in the range where the outputs stay finite.
+        match self {
+            SpectrumSpec::PiersonMoskowitz { hs, te } => {
+                wave_height("hs", *hs)?;
+                wave_period("te", *te)?;
+            }
+            SpectrumSpec::Bretschneider { hs, tp } | SpectrumSpec::Jonswap { hs, tp, .. } => {
+                wave_height("hs", *hs)?;
+                wave_period("tp", *tp)?;
+            }
+            SpectrumSpec::Table(_) => {}
+        }
         Ok(match self {
             SpectrumSpec::PiersonMoskowitz { hs, te } => Arc::new(PiersonMoskowitz::new(*hs, *te)?),
             SpectrumSpec::Bretschneider { hs, tp } => Arc::new(Bretschneider::new(*hs, *tp)?),
@@ -96,10 +108,10 @@ impl SeaState {
     /// heading `heading` [rad] (finite); fields are named `period`, `amplitude`, `heading` in
     /// errors.
     pub fn regular(period: f64, amplitude: f64, heading: f64) -> Result<Self, WavesError> {
-        let period = positive("period", period)?;
+        let period = wave_period("period", period)?;
         Ok(SeaState::Regular {
             omega: std::f64::consts::TAU / period,
-            amplitude: positive("amplitude", amplitude)?,
+            amplitude: wave_height("amplitude", amplitude)?,
             heading: finite("heading", heading)?,
         })
     }

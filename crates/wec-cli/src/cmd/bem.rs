@@ -16,7 +16,7 @@ use wec_bem::geometry::{
     prepare_file, prepare_geometry, Dimensions, Geometry, GeometryKind, MeshOptions, SymmetryChoice,
 };
 use wec_bem::mesh::io::{write_gdf, write_stl_ascii};
-use wec_bem::{solve, Body, Mesh, Point, Problem, SolverOptions, SymmetricMesh};
+use wec_bem::{Body, Mesh, Point, Problem, SolverOptions, SymmetricMesh};
 use wec_hydro::{Depth, Hydrodynamics, Mode};
 
 use crate::report::Report;
@@ -212,7 +212,30 @@ pub fn run(a: &BemArgs) -> Result<Report> {
         zero_frequency: false,
         diffraction: true,
     };
-    let r = solve(&problem, &omega, &opts).context("BEM solution")?;
+    // Progress on a terminal (a long run shows it is moving); stderr errors are ignored.
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let report = |done: usize, total: usize| {
+        if tty && total > 1 {
+            crate::util::progress(format_args!(
+                "\rwec bem: {done}/{total} frequencies solved{}",
+                if done == total { "\n" } else { "" }
+            ));
+        }
+    };
+    let flag = if a.omega.is_some() {
+        "--omega"
+    } else {
+        "--period"
+    };
+    let r = wec_bem::solver::solve_with_progress(&problem, &omega, &opts, &report)
+        .map_err(|e| {
+            let m = e.to_string();
+            match m.strip_prefix("omega = ") {
+                Some(rest) => anyhow::anyhow!("{flag} = {rest}"),
+                None => anyhow::anyhow!(m),
+            }
+        })
+        .context("BEM solution")?;
     let hd = &r.hydro;
     if let Some(path) = &a.out {
         wec_hydro::io::write_hydro_json(hd, path)

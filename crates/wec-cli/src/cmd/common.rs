@@ -51,9 +51,10 @@ pub struct BodyArgs {
     #[arg(long, requires = "hydro")]
     pub force_hydro: bool,
     /// The mode of body 1 that the PTO drives when `--hydro` holds several DOFs (surge, sway,
-    /// heave, roll, pitch or yaw); the model keeps that one DOF, as the chapter's heaving body.
-    #[arg(long, default_value = "heave", requires = "hydro")]
-    pub mode: String,
+    /// heave, roll, pitch or yaw; default heave); the model keeps that one DOF, as the
+    /// chapter's heaving body. The analytic hemisphere heaves only.
+    #[arg(long, requires = "hydro")]
+    pub mode: Option<String>,
     /// Water density ρ [kg/m³] (hemisphere only; a data file carries its own).
     #[arg(long, default_value_t = wec_waves::SEA_WATER_DENSITY, allow_hyphen_values = true)]
     pub density: f64,
@@ -75,10 +76,10 @@ impl BodyArgs {
                         .replace("(override with --force)", "(override with --force-hydro)")
                 )
             })?;
-            let Some(mode) = Mode::parse(&self.mode) else {
+            let name = self.mode.as_deref().unwrap_or("heave");
+            let Some(mode) = Mode::parse(name) else {
                 bail!(
-                    "--mode = '{}' is not allowed: expected surge, sway, heave, roll, pitch or yaw",
-                    self.mode
+                    "--mode = '{name}' is not allowed: expected surge, sway, heave, roll, pitch or yaw"
                 );
             };
             // The file's mass is the model's here: check it (the rest was checked on reading).
@@ -88,6 +89,9 @@ impl BodyArgs {
                     .with_context(|| format!("--hydro {}", path.display()))?;
             }
             return OneBody::data(&d, mode).with_context(|| format!("--hydro {}", path.display()));
+        }
+        if let Some(m) = &self.mode {
+            bail!("--mode = '{m}' needs --hydro FILE: the analytic hemisphere heaves only");
         }
         let Some(radius) = radius_override.or(self.radius) else {
             wec_waves::range::positive("--density", self.density)?;

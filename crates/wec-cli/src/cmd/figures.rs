@@ -60,7 +60,7 @@ pub fn run(args: &FiguresArgs) -> Result<Report> {
     let mut text = String::new();
     for f in chosen {
         let start = std::time::Instant::now();
-        eprintln!("wec figures: {} — {}", f.id, f.caption);
+        crate::util::progress(format_args!("wec figures: {} — {}\n", f.id, f.caption));
         for out in (f.build)(&opts)? {
             written.extend(out.write_into(staging.path())?);
         }

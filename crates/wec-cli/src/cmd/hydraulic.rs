@@ -137,9 +137,9 @@ pub fn run(a: &TimeArgs) -> Result<Report> {
     let tty = std::io::stderr().is_terminal();
     let mut progress = |count: usize, g: f64, p: f64| {
         if tty {
-            eprint!(
+            crate::util::progress(format_args!(
                 "\rwec time: optimising control-g: run {count:3}, G = {g:.4e} s/kg, P = {p:.4e} W   "
-            );
+            ));
         }
     };
     let tr = wec_case::run::simulate(&case, Some(&mut progress)).map_err(flagged)?;
@@ -148,7 +148,7 @@ pub fn run(a: &TimeArgs) -> Result<Report> {
         .as_ref()
         .context("the case has no hydraulic PTO")?;
     if tty && h.optimisation.is_some() {
-        eprintln!();
+        crate::util::progress(format_args!("\n"));
     }
     let s = &h.summary;
     if let Some(path) = &a.out {

@@ -371,6 +371,7 @@ pub fn all_targets(work: &Path) -> Vec<Target> {
         nemoh_target(),
         stl_target(),
         spectrum_target(),
+        case_toml_target(),
     ]
 }
 
@@ -603,5 +604,126 @@ fn spectrum_target() -> Target {
         name: "spectrum-csv",
         seeds: vec![csv.into_bytes()],
         run: Box::new(|input: &[u8]| wec_waves::Tabulated::from_csv_reader(input).is_ok()),
+    }
+}
+
+/// Case files (`wec_case::file::parse`: the TOML schema, the resolver and the case checks):
+/// the shipped hemisphere and Ex. 3.3 examples and generated cases that use every table
+/// (`[control]`, `[[drag]]`, `[[mooring]]`, an irregular sea, the time domain). Parsed as if
+/// in `examples/`, so that relative data paths resolve; not run.
+pub fn case_toml_target() -> Target {
+    let dir = repo_root().join("examples");
+    let mut seeds: Vec<Vec<u8>> = [
+        "hemisphere-optimal.toml",
+        "hemisphere-latching.toml",
+        "hemisphere-hydraulic.toml",
+        "ex33.toml",
+    ]
+    .iter()
+    .map(|n| fs::read(dir.join(n)).expect("example case"))
+    .collect();
+    let head = "[hydro.h]\nhemisphere = { radius = 5.0 }\ndensity = 1025.0\n\n[[body]]\nname = \"b\"\nhydro = \"h\"\n";
+    seeds.push(
+        format!(
+            "{head}\n[[pto]]\nname = \"p\"\nbody = \"b\"\n\n[control]\nkind = \"optimal\"\nmax_force = 2e5\nmax_stroke = 1.5\nmax_velocity = 3.0\nharmonics = 8\ncollocation = 40\nobjective = \"electrical\"\nforce_limit_on = \"body\"\ndrive_train = {{ gear_ratio = 10.0, torque_constant = 5.0, winding_resistance = 0.1, inertia = 2.0, friction = 1.0 }}\n\n[[drag]]\nbody = \"b\"\ndrag_coefficient = 1.0\narea = 78.5\nwave_velocity = false\n\n[waves]\nkind = \"irregular\"\nspectrum = \"jonswap\"\nhs = 2.0\ntp = 10.0\nomega_min = 0.3\nomega_max = 1.5\ncomponents = 24\nseed = 3\n"
+        )
+        .into_bytes(),
+    );
+    seeds.push(
+        format!(
+            "title = \"t\"\n{head}\n[[pto]]\nname = \"p\"\nbody = \"b\"\ndamping = 1e5\nstiffness = -1e4\nmax_force = 1e5\ndeclutch_within = 0.2\nstroke_limit = [-2.0, 2.0]\nend_stop_stiffness = 1e7\n\n[[mooring]]\nbody = \"b\"\nstiffness = 1e4\ndamping = 1e3\n\n[waves]\nkind = \"regular\"\nheight = 2.0\nperiod = 8.0\nheading = 30.0\n\n[analysis]\ndomain = \"time\"\ndt = 0.05\nduration = 100.0\nramp = 10.0\nradiation = \"state-space\"\nmemory = 20.0\naverage_from = 50.0\nrecord_every = 2\n"
+        )
+        .into_bytes(),
+    );
+    let path = dir.join("fuzz-input.toml");
+    Target {
+        name: "case-toml",
+        seeds,
+        run: Box::new(move |input: &[u8]| match std::str::from_utf8(input) {
+            Ok(text) => wec_case::file::parse(&path, text).is_ok(),
+            Err(_) => false,
+        }),
+    }
+}
+
+/// The command-line layer: the built `wec` binary run on mutated argument lists (one
+/// argument per line) of `freq`, `time`, `run` and `hydro`, in a scratch directory, with a
+/// 512 MiB memory limit. A panic (exit 101), an abort or a signal, or a run past the time
+/// limit is a failure (the child is killed at `kill_after` seconds). Inputs whose first
+/// argument is another subcommand, or that name an output (`--out`, `--csv`, a `/`), are
+/// not run: the fuzzer must not write outside its directory.
+pub fn cli_target(bin: PathBuf, work: &Path, kill_after: f64) -> Target {
+    let _ = fs::create_dir_all(work);
+    let case = "[hydro.h]\nhemisphere = { radius = 5.0 }\n\n[[body]]\nname = \"body\"\nhydro = \"h\"\n\n[[pto]]\nname = \"pto\"\nbody = \"body\"\n\n[control]\nkind = \"optimal\"\nmax_stroke = 1.0\n\n[waves]\nkind = \"regular\"\nperiod = 9.0\namplitude = 1.0\n";
+    fs::write(work.join("case.toml"), case).expect("scratch case");
+    let seeds: Vec<Vec<u8>> = [
+        "freq --radius 5 --period 9 --amplitude 1 --damping 1e5 --json",
+        "freq --radius 5 --period 9 --amplitude 1 --optimize damping,stiffness --json",
+        "freq --radius 5 --period 9 --amplitude 1 --control optimal --max-stroke 1 --max-force 3e5 --json",
+        "freq --radius 5 --spectrum pm --hs 1.5 --te 9 --optimize damping --json",
+        "freq --radius 5 --spectrum jonswap --hs 2 --tp 10 --gamma 2 --omega-min 0.3 --omega-max 1.5 --components 24 --control optimal --max-velocity 2 --json",
+        "time --radius 5 --period 9 --amplitude 1 --damping 1e5 --duration 60 --ramp 10 --json",
+        "time --radius 5 --period 9 --amplitude 1 --pto coulomb --force 1e5 --latching-r 2 --duration 60 --json",
+        "time --radius 5 --spectrum pm --hs 1.5 --te 9 --damping 1e5 --duration 120 --dt 0.2 --radiation state-space --json",
+        "run case.toml --json",
+        "run case.toml --domain frequency --coupling off",
+        "hydro hemisphere --radius 5 --omega 0.5,1,2 --json",
+        "--memory-limit 1G freq --radius 5 --period 9 --amplitude 1 --damping-star 1",
+    ]
+    .iter()
+    .map(|s| s.replace(' ', "\n").into_bytes())
+    .collect();
+    let work = work.to_path_buf();
+    Target {
+        name: "cli-args",
+        seeds,
+        run: Box::new(move |input: &[u8]| {
+            use std::os::unix::ffi::OsStrExt;
+            let args: Vec<&[u8]> = input.split(|&b| b == b'\n').collect();
+            let first = args
+                .iter()
+                .find(|a| !a.starts_with(b"-") && !a.iter().all(u8::is_ascii_digit) && *a != b"1G");
+            let allowed =
+                matches!(first, Some(&a) if [&b"freq"[..], b"time", b"run", b"hydro"].contains(&a));
+            let writes = args.iter().any(|a| {
+                a.contains(&b'/')
+                    || a.windows(3).any(|w| w == b"out" || w == b"csv")
+                    || a.windows(6).any(|w| w == b"export")
+            });
+            // An argument cannot hold a NUL byte (the OS cannot pass it).
+            if !allowed || writes || input.contains(&0) {
+                return false;
+            }
+            let mut child = std::process::Command::new(&bin)
+                .args(args.iter().map(|a| std::ffi::OsStr::from_bytes(a)))
+                .current_dir(&work)
+                .env("WEC_MEMORY_LIMIT", "512M")
+                .stdin(std::process::Stdio::null())
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::null())
+                .spawn()
+                .expect("spawn wec");
+            let t0 = Instant::now();
+            let status = loop {
+                if let Some(s) = child.try_wait().expect("wait") {
+                    break Some(s);
+                }
+                if t0.elapsed().as_secs_f64() > kill_after {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    break None;
+                }
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            };
+            match status.map(|s| s.code()) {
+                // Killed at the time limit: the engine records it as slow.
+                None => false,
+                Some(Some(0)) => true,
+                Some(Some(2)) => false,
+                Some(code) => {
+                    panic!("wec exited with {code:?} (101: panic, 134/None: abort or signal)")
+                }
+            }
+        }),
     }
 }
