@@ -82,6 +82,16 @@ fn main() -> ExitCode {
             }
         }
     }
+    // Progress of long time-domain runs on a terminal (errors writing it are ignored).
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        wec_time::progress::set_reporter(|step, total| {
+            util::progress(format_args!(
+                "\rwec: time-domain step {step}/{total} ({:.0} %){}",
+                100.0 * step as f64 / total as f64,
+                if step == total { "\n" } else { "" }
+            ));
+        });
+    }
     let result: anyhow::Result<Report> = match &cli.command {
         Command::Hydro(c) => cmd::hydro::run(c),
         Command::Freq(a) => cmd::freq::run(a),

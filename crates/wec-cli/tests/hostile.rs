@@ -597,7 +597,7 @@ fn repo_file(p: &str) -> String {
 fn every_door_validates_coverage_and_total_stiffness_the_same() {
     let data = repo_file("examples/data/ex33-a5.json");
     let wave = ["--period", "20", "--amplitude", "1", "--damping", "1e5"];
-    let needle = "the sea state needs ω = 0.3141592653589793 rad/s (T = 20 s), outside the data's frequencies";
+    let needle = "the sea state needs ω = 0.3141592653589793 rad/s (T = 20 s), outside the hydrodynamic data's frequencies";
     for cmd in ["freq", "time"] {
         let mut a = vec![cmd, "--hydro", &data];
         a.extend_from_slice(&wave);

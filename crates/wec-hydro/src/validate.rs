@@ -275,7 +275,7 @@ pub fn check_coverage(
             format!("ω = {omega_lo}–{omega_hi} rad/s")
         };
         return Err(HydroError::Invalid(format!(
-            "{what} needs {range}, outside the data's frequencies {lo}–{hi} rad/s \
+            "{what} needs {range}, outside the hydrodynamic data's frequencies {lo}–{hi} rad/s \
              (T = {}–{} s)",
             std::f64::consts::TAU / hi,
             std::f64::consts::TAU / lo
@@ -390,6 +390,9 @@ mod tests {
         let e = check_coverage(&d, std::f64::consts::TAU / 100.0, 1.0, "the sea state")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("outside the data's frequencies"), "{e}");
+        assert!(
+            e.contains("outside the hydrodynamic data's frequencies"),
+            "{e}"
+        );
     }
 }

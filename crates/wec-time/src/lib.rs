@@ -37,6 +37,7 @@ pub mod excitation;
 pub mod freq;
 pub mod memory;
 pub mod output;
+pub mod progress;
 pub mod pto;
 pub mod solver;
 pub mod state_space;

@@ -1520,6 +1520,7 @@ impl<'a> Runner<'a> {
         let mut z_max = vec![f64::NEG_INFINITY; m];
         for step in 0..=sim.steps {
             self.step = step;
+            crate::progress::report(step, sim.steps);
             if step > 0 {
                 self.begin_step(&y);
             }

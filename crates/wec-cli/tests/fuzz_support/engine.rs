@@ -375,13 +375,16 @@ pub fn all_targets(work: &Path) -> Vec<Target> {
     ]
 }
 
-/// RM3 WAMIT files trimmed to the zero/infinite-frequency groups and the first two finite
+/// RM3 WAMIT files trimmed to the zero/infinite-frequency groups and two mid-band
 /// frequencies; an input is one of `.1`, `.3`, `.hst`, `.out` (chosen by its first byte,
 /// which is dropped) mutated, the others intact.
 fn wamit_target(work: &Path) -> Target {
     let dir = repo_root().join("data/rm3");
     let read = |e: &str| fs::read_to_string(dir.join(format!("rm3.{e}"))).expect("RM3 data");
     let one = read("1");
+    // The zero- and infinite-frequency groups (the first two) and two mid-band frequencies
+    // (the lowest finite ones hold BEM-noise negative damping that the strict reader
+    // refuses when they are all a DOF has).
     let keep: Vec<String> = {
         let mut pers: Vec<String> = Vec::new();
         for l in one.lines().skip(1) {
@@ -389,11 +392,14 @@ fn wamit_target(work: &Path) -> Target {
             if !pers.contains(&p) {
                 pers.push(p);
             }
-            if pers.len() == 4 {
-                break;
-            }
         }
-        pers
+        let mid = pers.len() / 2;
+        vec![
+            pers[0].clone(),
+            pers[1].clone(),
+            pers[mid].clone(),
+            pers[mid + 1].clone(),
+        ]
     };
     let trim = |t: &str| -> String {
         let mut out = String::new();
