@@ -320,6 +320,38 @@ mod tests {
         );
     }
 
+    /// The report's spectrum of the wave elevation reproduces the sea it came from: over the
+    /// 2-hour record of examples/hemisphere-hydraulic.toml (225 components of a PM spectrum,
+    /// Hs = 1.5 m, Te = 11 s), ∫S dω is the components' variance Σ A²/2 and the energy period
+    /// m₋₁/m₀ of the estimate is that of the input spectrum on the same grid.
+    #[test]
+    fn welch_spectrum_of_the_elevation_matches_the_input_sea() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../examples/hemisphere-hydraulic.toml");
+        let case = crate::file::load(&path).unwrap();
+        let dt = 0.1;
+        let times: Vec<f64> = (0..72_000).map(|i| i as f64 * dt).collect();
+        let eta = elevation(&case, &times);
+        let psd = welch_psd(dt, &eta, 24, 3.0).unwrap();
+        let dw = psd.omega[1] - psd.omega[0];
+        let m0: f64 = psd.density.iter().sum::<f64>() * dw;
+        let variance = case.sea.components().variance();
+        // Leakage beyond the grid and the rectangle rule: within 2 %.
+        assert!((m0 / variance - 1.0).abs() < 0.02, "m0 {m0} vs {variance}");
+        let input = wave_spectrum(&case, &psd.omega).unwrap();
+        let te = |s: &[f64]| {
+            let m0: f64 = s.iter().sum();
+            let m_1: f64 = s.iter().zip(&psd.omega).map(|(v, w)| v / w).sum();
+            std::f64::consts::TAU * m_1 / m0
+        };
+        let (te_est, te_in) = (te(&psd.density), te(&input));
+        assert!(
+            (te_est / te_in - 1.0).abs() < 0.02,
+            "Te {te_est} vs {te_in}"
+        );
+        assert!((te_in - 11.0).abs() < 0.3, "the case's Te = 11 s: {te_in}");
+    }
+
     #[test]
     fn welch_psd_refuses_too_short_input() {
         assert!(welch_psd(0.1, &[1.0; 10], 4, 3.0).is_none());

@@ -108,7 +108,10 @@ fn rm3_irregular_report_is_self_contained_and_complete() {
     // The summary carries the run's numbers (the same JSON as `wec run`).
     let run = json_of(&["--json", "run", &repo("examples/rm3-irregular.toml")]);
     let p = run["ptos"]["pto"]["mean_power"].as_f64().unwrap();
-    assert!(html.contains(&format!("{:.6}", p).trim_end_matches('0').to_string()));
+    // Shown with 6 significant digits (RM3 absorbs about 130 kW here: no decimals).
+    assert!((1e5..1e6).contains(&p), "{p}");
+    let shown = format!("<td class=\"num\">{:.0}</td>", (p / 10.0).round() * 10.0);
+    assert!(html.contains(&shown), "{shown}");
 }
 
 #[test]

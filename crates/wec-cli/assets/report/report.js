@@ -107,12 +107,7 @@
     });
     var ext = Math.max(rMax, -zMin, 1);
 
-    var camera = new T.PerspectiveCamera(40, W / H, 0.05 * ext, 200 * ext);
-    camera.up.set(0, 0, 1);
-    camera.position.set(2.2 * ext, -2.8 * ext, 1.2 * ext);
-    var controls = new T.OrbitControls(camera, renderer.domElement);
-    controls.target.set(0, 0, 0.3 * zMin);
-    controls.update();
+
     scene.add(new T.HemisphereLight(0xffffff, 0x3a4a5a, 1.6));
     var sun = new T.DirectionalLight(0xffffff, 1.8);
     sun.position.set(ext, -2 * ext, 3 * ext);
@@ -132,7 +127,9 @@
       g.setAttribute("position", new T.BufferAttribute(pos, 3));
       g.setIndex(b.indices);
       g.computeVertexNormals();
-      var m = new T.Mesh(g, new T.MeshStandardMaterial({ color: colours[k % colours.length], roughness: 0.55, metalness: 0.1, side: T.DoubleSide }));
+      var m = new T.Mesh(g, new T.MeshStandardMaterial({ color: colours[k % colours.length], roughness: 0.55, metalness: 0.1, side: T.DoubleSide,
+        // Coplanar faces of coaxial bodies (two lids at the same height): the first body wins.
+        polygonOffset: true, polygonOffsetFactor: k, polygonOffsetUnits: k }));
       var grp = new T.Group();
       grp.add(m);
       grp.position.set(ref[0], ref[1], ref[2]);
@@ -149,6 +146,14 @@
     var lambda = 2 * Math.PI / Math.max(big[3], 1e-6);
     var L = Math.min(Math.max(8 * rMax, 1.2 * lambda), 60 * ext);
     var nseg = 128;
+    // Far enough to see the bodies whole and a good part of a wavelength around them.
+    var view = Math.max(ext, 2.5 * rMax, 0.08 * L);
+    var camera = new T.PerspectiveCamera(40, W / H, 0.02 * view, 100 * view);
+    camera.up.set(0, 0, 1);
+    camera.position.set(1.5 * view, -1.9 * view, 0.8 * view);
+    var controls = new T.OrbitControls(camera, renderer.domElement);
+    controls.target.set(0, 0, 0.3 * zMin);
+    controls.update();
     var plane = new T.PlaneGeometry(L, L, nseg, nseg);
     var ppos = plane.attributes.position;
     var nv = ppos.count, sv = new Float32Array(nv);

@@ -112,7 +112,14 @@ pub fn run(a: &ReportArgs) -> Result<Report> {
         let (mesh, how) = match bodies_mesh.get(&b.name) {
             Some((m, p)) => (m.clone(), format!("mesh {}", p.display())),
             None => match view::body_shape(&case, bi) {
-                Some(s) => (stand_in_mesh(&s)?, s.basis.clone()),
+                Some(s) => (
+                    stand_in_mesh(&s)?,
+                    format!(
+                        "{} (drawn with a freeboard of {:.2} m)",
+                        s.basis,
+                        freeboard(&s)
+                    ),
+                ),
                 None => {
                     warnings.push(format!(
                         "body '{}': no heave stiffness or volume to draw a shape from (use --mesh {}=FILE)",
@@ -146,7 +153,8 @@ pub fn run(a: &ReportArgs) -> Result<Report> {
         "waves": waves,
         "dof_labels": case.system.assembly.dof_labels(),
     });
-    let html = page(&case, &case_text, &summary.json, &warnings, &data);
+    let key = key_rows(&case, &results);
+    let html = page(&case, &case_text, &key, &summary.json, &warnings, &data);
     crate::util::write_atomic(&a.out, html.as_bytes())?;
     let n_traces: usize = charts_traces(&data).values().sum();
     let json = json!({
@@ -654,17 +662,44 @@ fn animation(case: &Case, tr: &TimeRun) -> Value {
     })
 }
 
-/// A closed triangle mesh of the stand-in shape: the wetted surface (as `wec bem` meshes it)
-/// and the waterplane lid on top.
+/// Freeboard [m] drawn above the waterline on a stand-in shape (display only; the model
+/// knows the wetted part alone): 0.4 × the draft, between 0.2 × and 1 × the radius.
+fn freeboard(s: &view::BodyShape) -> f64 {
+    (0.4 * s.draft).clamp(0.2 * s.radius, s.radius)
+}
+
+/// A closed panel mesh of the stand-in shape: the wetted surface (hemisphere or cylinder,
+/// as `wec bem` meshes them), a vertical wall up to the freeboard and a lid on top.
 fn stand_in_mesh(s: &view::BodyShape) -> Result<Mesh> {
-    use wec_bem::mesh::generate;
-    let ax = match s.kind {
-        ShapeKind::Hemisphere => generate::hemisphere(s.radius, 36, 10)?,
-        ShapeKind::Cylinder => generate::vertical_cylinder(s.radius, s.draft, 36, 6, 3)?,
+    use std::f64::consts::FRAC_PI_2;
+    use wec_bem::mesh::generate::{Axisymmetric, ProfileBuilder};
+    let (a, fb) = (s.radius, freeboard(s));
+    // Built with its top at z = 0 (the generators' convention), then lifted by `fb`.
+    let wall = ProfileBuilder::start(a, 0.0).line_to(a, -fb, 2);
+    let profile = match s.kind {
+        ShapeKind::Hemisphere => {
+            let mut p = wall.build();
+            let n = 10;
+            for k in 1..=n {
+                let phi = FRAC_PI_2 * k as f64 / n as f64;
+                let r = if k == n { 0.0 } else { a * phi.cos() };
+                p.push([r, -fb - a * phi.sin()]);
+            }
+            p
+        }
+        ShapeKind::Cylinder => wall
+            .line_to(a, -fb - s.draft, 6)
+            .line_to(0.0, -fb - s.draft, 3)
+            .build(),
     };
+    let ax = Axisymmetric::new(profile, 36)?;
     let body = ax.mesh(Symmetry::None)?.full();
     let lid = ax.lid(0.0, 3, Symmetry::None)?.full();
-    Ok(body.joined(&lid))
+    let mut m = body.joined(&lid);
+    for v in &mut m.vertices {
+        v.z += fb;
+    }
+    Ok(m)
 }
 
 /// Flat vertex positions (x, y, z) [m] and triangle indices of a mesh.
@@ -751,22 +786,105 @@ fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, String)>) {
     }
 }
 
+/// `f` with 6 significant digits, without trailing zeros; e-notation outside [10⁻³, 10⁹).
 fn format_number(f: f64) -> String {
-    if f == 0.0 {
-        "0".into()
-    } else if (1e-3..1e6).contains(&f.abs()) {
-        let s = format!("{f:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
+    if f == 0.0 || !f.is_finite() {
+        return if f == 0.0 { "0".into() } else { f.to_string() };
+    }
+    if (1e-3..1e9).contains(&f.abs()) {
+        let magnitude = f.abs().log10().floor() as i32;
+        let decimals = (5 - magnitude).max(0) as usize;
+        let s = format!("{f:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
     } else {
         format!("{f:.5e}")
     }
+}
+
+/// The key results: (quantity, value, unit).
+fn key_rows(case: &Case, results: &wec_case::Results) -> Vec<(String, String, &'static str)> {
+    let s = &results.stats;
+    let mut rows = Vec::new();
+    let total: f64 = s.power.iter().sum();
+    rows.push((
+        "total mean absorbed power".to_string(),
+        format_number(total),
+        "W",
+    ));
+    if let Some(tr) = &results.time {
+        let sm = &tr.result.summary;
+        rows.push((
+            format!(
+                "mean absorbed power, time domain ({:.0}–{:.0} s)",
+                sm.averaging_start, sm.averaging_end
+            ),
+            format_number(sm.mean_absorbed_power),
+            "W",
+        ));
+        if let Some(p) = sm.frequency_domain_power {
+            rows.push((
+                "the same from the frequency domain (3.63)".to_string(),
+                format_number(p),
+                "W",
+            ));
+        }
+    }
+    let flux = wec_case::run::wave_power(case);
+    rows.push((
+        "wave power per metre of crest J".to_string(),
+        format_number(flux),
+        "W/m",
+    ));
+    if flux > 0.0 {
+        rows.push((
+            "capture width P/J".to_string(),
+            format_number(total / flux),
+            "m",
+        ));
+    }
+    let amp = if case.sea.is_regular() {
+        "amplitude"
+    } else {
+        "2σ"
+    };
+    for (p, pto) in case.system.ptos.iter().enumerate() {
+        rows.push((
+            format!("PTO {} ({}) mean power", pto.name, s.extra[p].kind),
+            format_number(s.power[p]),
+            "W",
+        ));
+        rows.push((
+            format!("PTO {} stroke {amp}", pto.name),
+            format_number(s.stroke_amplitude[p]),
+            "m or rad",
+        ));
+    }
+    let asm = &case.system.assembly;
+    for (i, l) in asm.dof_labels().iter().enumerate() {
+        let unit = if asm.dofs()[i].mode.is_rotation() {
+            "rad"
+        } else {
+            "m"
+        };
+        rows.push((format!("{l} {amp}"), format_number(s.amplitude[i]), unit));
+        rows.push((
+            format!("{l} standard deviation"),
+            format_number(s.std[i]),
+            unit,
+        ));
+    }
+    rows
 }
 
 /// The whole page.
 fn page(
     case: &Case,
     case_text: &str,
+    key: &[(String, String, &str)],
     run_json: &Value,
     warnings: &[String],
     data: &Value,
@@ -775,6 +893,15 @@ fn page(
         .title
         .clone()
         .unwrap_or_else(|| "wec report".to_string());
+    let mut key_html = String::new();
+    for (k, v, u) in key {
+        key_html.push_str(&format!(
+            "<tr><th>{}</th><td class=\"num\">{}</td><td>{}</td></tr>\n",
+            esc(k),
+            esc(v),
+            esc(u)
+        ));
+    }
     let mut rows = Vec::new();
     flatten("", run_json, &mut rows);
     let mut summary = String::new();
@@ -833,10 +960,14 @@ fn page(
 <main>
 <section id="summary">
 <h2>Summary</h2>
+<table class="kv key">
+{key_html}</table>
 <h3>Warnings and checks</h3>
 {warn_html}
+<details><summary>Every number of the run (the JSON of <code>wec run --json</code>)</summary>
 <table class="kv">
 {summary}</table>
+</details>
 </section>
 <section id="view3d">
 <h2>3-D view</h2>
@@ -901,6 +1032,16 @@ fn page(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_have_six_significant_digits() {
+        assert_eq!(format_number(132339.844628), "132340");
+        assert_eq!(format_number(0.894689123), "0.894689");
+        assert_eq!(format_number(6.450879), "6.45088");
+        assert_eq!(format_number(1.2e6), "1200000");
+        assert_eq!(format_number(2.5e-5), "2.50000e-5");
+        assert_eq!(format_number(-42.0), "-42");
+    }
 
     /// The vendored scripts are inlined verbatim: they must not close their `<script>`.
     #[test]
