@@ -28,7 +28,7 @@ if (!wec || !existsSync(wec)) fail(`WEC_BIN = '${wec ?? ""}' is not the wec bina
 if (!existsSync(browser)) fail(`no Chromium at ${browser} (Debian: apt-get install -y chromium; or set CHROMIUM)`);
 mkdirSync(out, { recursive: true });
 
-// The shipped examples, with the traces each plot must show (the CLI's count is checked too).
+// Shipped examples, with the traces each plot must show (the CLI's count is checked too).
 const cases = [
   {
     name: "rm3-irregular",
@@ -37,6 +37,14 @@ const cases = [
     // coupling + 2 A(∞).
     expect: { motion: 3, velocity: 2, force: 4, power: 2, spectra: 4, added_mass0: 5, damping0: 3, excitation0: 2 },
     bodies: 2,
+  },
+  {
+    // A frequency-domain case whose body the case meshes and solves itself (wec-bem): the
+    // coefficient plots and a static 3-D view of the solved mesh.
+    name: "hemisphere-bem",
+    file: "examples/hemisphere-bem.toml",
+    expect: { added_mass0: 2, damping0: 1, excitation0: 1 },
+    bodies: 1,
   },
 ];
 

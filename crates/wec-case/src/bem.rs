@@ -182,6 +182,9 @@ pub struct Solved {
     pub data: HydroData,
     /// Provenance: what was solved, how, and whether the cache was used.
     pub description: String,
+    /// Each body's whole wetted surface as solved (symmetry expanded, offset applied), in
+    /// the order given, for drawing it.
+    pub meshes: Vec<wec_bem::Mesh>,
 }
 
 /// Mesh one body; errors name the body and its surface.
@@ -325,9 +328,11 @@ pub fn solve_bodies(
             Depth::Finite(d) => format!("{d} m"),
         }
     );
+    let meshes: Vec<wec_bem::Mesh> = prepared.iter().map(|p| p.mesh.full()).collect();
     if settings.cache && cache_path.is_file() {
         if let Ok(d) = wec_hydro::io::read_hydro_json(&cache_path) {
             return Ok(Solved {
+                meshes,
                 data: d,
                 description: format!("{what}; read from the cache {}", cache_path.display()),
             });
@@ -356,5 +361,6 @@ pub fn solve_bodies(
     Ok(Solved {
         description: format!("{what}{note}"),
         data,
+        meshes,
     })
 }

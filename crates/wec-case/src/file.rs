@@ -559,6 +559,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
     }
 
     // Bodies meshed by the case: solved together by the BEM.
+    let mut meshes = BTreeMap::new();
     let mut bem_bodies: Vec<BemBody> = Vec::new();
     for b in &raw.body {
         let bv = b.get_ref();
@@ -656,6 +657,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
                 }
             })?;
         provenance.insert(BEM_SOURCE.to_string(), solved.description.clone());
+        for (b, m) in bem_bodies.iter().zip(&solved.meshes) {
+            meshes.insert(b.name.clone(), m.clone());
+        }
         sources.insert(
             BEM_SOURCE.to_string(),
             (HydroSource::Data(Box::new(solved.data)), solved.description),
@@ -983,6 +987,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Case> {
         coupling,
         sources: provenance,
         control,
+        meshes,
     };
     case.check().map_err(|err| {
         // Point at the PTO or the waves the message is about.

@@ -318,6 +318,10 @@ pub struct Case {
     pub sources: BTreeMap<String, String>,
     /// Optimal control of the PTOs (`[control]`), if any.
     pub control: Option<ControlSpec>,
+    /// The wetted-surface mesh of each body the case meshed for the BEM (`mesh = FILE` or
+    /// `geometry = {...}`; body name → mesh in global coordinates [m], as solved), for
+    /// drawing it; empty for bodies on hydrodynamic files.
+    pub meshes: BTreeMap<String, wec_bem::Mesh>,
 }
 
 impl Case {

@@ -138,6 +138,7 @@ impl OneBody {
             coupling: true,
             sources,
             control: None,
+            meshes: BTreeMap::new(),
         };
         case.check()?;
         Ok(case)

@@ -175,16 +175,22 @@ pub struct Coefficients {
 
 /// `A(ω)`, `B(ω)` and `Γ(ω, β)` of the case's assembly (body-to-body coupling as in the case)
 /// at `n` (≥ 2) equally spaced frequencies from the lower end of the data (at least
-/// 0.02 rad/s) to `min(ω_max of the data, max(3 rad/s, 1.5 × the highest wave frequency))`.
+/// 0.02 rad/s) to `min(ω_max of the data, max(3 rad/s, 1.5 × the highest wave frequency))`;
+/// at the one frequency of data known at a single frequency.
 pub fn coefficients(case: &Case, n: usize) -> Coefficients {
     let asm = &case.system.assembly;
     let (lo, hi) = asm.omega_range();
     let wave_max = case.sea.frequencies().into_iter().fold(0.0_f64, f64::max);
     let top = hi.min((1.5 * wave_max).max(3.0));
     let bottom = lo.max(0.02).min(top);
-    let n = n.max(2);
+    // Data at a single frequency (a BEM run for one regular wave): that frequency alone.
+    let n = if top > bottom * (1.0 + 1e-9) {
+        n.max(2)
+    } else {
+        1
+    };
     let omega: Vec<f64> = (0..n)
-        .map(|i| bottom + (top - bottom) * i as f64 / (n - 1) as f64)
+        .map(|i| bottom + (top - bottom) * i as f64 / (n.max(2) - 1) as f64)
         .collect();
     let heading = case.system.heading;
     Coefficients {
@@ -194,6 +200,34 @@ pub fn coefficients(case: &Case, n: usize) -> Coefficients {
         added_mass_infinite: asm.added_mass_infinite(),
         omega,
     }
+}
+
+/// The steady motion of a frequency-domain run in a regular wave over one period, for
+/// animating it: `n` (≥ 2) + 1 times `t_k = k T / n` from 0 to `T = 2π/ω` [s] and per DOF
+/// `ξ(t) = |X| cos(ωt + arg X)` (the first harmonic relative to `η = A cos ωt`, MODEL.md §0,
+/// from [`crate::Stats`] `amplitude` and `phase_deg`). `None` for an irregular sea or when a
+/// phase is unknown.
+pub fn harmonic_motion(
+    case: &Case,
+    stats: &crate::Stats,
+    n: usize,
+) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+    let SeaState::Regular { omega, .. } = case.sea else {
+        return None;
+    };
+    let n = n.max(2);
+    let period = std::f64::consts::TAU / omega;
+    let t: Vec<f64> = (0..=n).map(|k| period * k as f64 / n as f64).collect();
+    let x = stats
+        .amplitude
+        .iter()
+        .zip(&stats.phase_deg)
+        .map(|(&a, p)| {
+            let ph = (*p)?.to_radians();
+            Some(t.iter().map(|&tk| a * (omega * tk + ph).cos()).collect())
+        })
+        .collect::<Option<Vec<Vec<f64>>>>()?;
+    Some((t, x))
 }
 
 /// The kind of a stand-in body shape.

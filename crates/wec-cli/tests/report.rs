@@ -314,3 +314,69 @@ fn failing_case_or_refused_output_writes_nothing() {
         "not a regular file",
     );
 }
+
+/// A case that meshes its body itself (`geometry = {...}`, solved by the case's BEM) in the
+/// frequency domain: the page draws the mesh that was solved, has the coefficient plots, no
+/// time series, and animates one period of the steady motion.
+#[test]
+fn report_of_a_bem_case_draws_the_solved_mesh() {
+    let dir = tmp("bemcase");
+    let text = std::fs::read_to_string(repo("examples/hemisphere-bem.toml"))
+        .unwrap()
+        .replace("panels = 64 ", "panels = 16 ");
+    assert!(text.contains("panels = 16"));
+    let case = dir.join("hemisphere-bem.toml");
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("h.html");
+    let j = json_of(&[
+        "--json",
+        "report",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let data = page_data(&std::fs::read_to_string(&out).unwrap());
+    assert!(data["time_x"].is_null(), "no time series");
+    // The animation: one period of the steady motion ξ = |X| cos(ωt + arg X), 48 frames.
+    let run = json_of(&["--json", "run", case.to_str().unwrap()]);
+    let (amp, phase) = (
+        run["bodies"]["buoy"]["heave_amplitude"].as_f64().unwrap(),
+        run["bodies"]["buoy"]["heave_phase_deg"]
+            .as_f64()
+            .unwrap()
+            .to_radians(),
+    );
+    let anim = &data["anim"];
+    assert_eq!(anim["periodic"], true);
+    assert_eq!(anim["t"].as_array().unwrap().len(), 49);
+    let t12 = anim["t"][12].as_f64().unwrap();
+    let h12 = anim["bodies"][0]["heave"][12].as_f64().unwrap();
+    let omega = std::f64::consts::TAU / 9.0;
+    assert!((t12 - 9.0 / 4.0).abs() < 1e-5, "a quarter period: {t12}");
+    assert!((h12 - amp * (omega * t12 + phase).cos()).abs() < 1e-5 * amp);
+    let ids: Vec<&str> = data["charts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["added_mass0", "damping0", "excitation0"], "{j}");
+    let body = &data["bodies"][0];
+    assert!(
+        body["shape"].as_str().unwrap().contains("BEM solved"),
+        "{}",
+        body["shape"]
+    );
+    // The solved hemisphere: radius 5 m, down to z = −5 m, waterline at z = 0.
+    let pos: Vec<f64> = body["positions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let rmax = pos.chunks(3).map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+    let (zmin, zmax) = pos
+        .chunks(3)
+        .fold((0.0_f64, -1.0_f64), |(a, b), p| (a.min(p[2]), b.max(p[2])));
+    assert!((rmax - 5.0).abs() < 1e-4 && (zmin + 5.0).abs() < 1e-3 && zmax.abs() < 1e-9);
+}

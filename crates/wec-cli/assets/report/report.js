@@ -41,6 +41,8 @@
     var series = [{ label: c.xlabel, value: function (u, v) { return fmt(v); } }];
     c.series.forEach(function (s, i) {
       var o = { label: s.label, stroke: palette[i % palette.length], width: 1.25, value: function (u, v) { return fmt(v); } };
+      // Coarse data (a few frequencies) shows its points.
+      if (xs.length <= 40) o.points = { show: true, size: 6, fill: palette[i % palette.length] };
       if (s.label.indexOf("A(∞)") === 0 || s.label.indexOf("input") === 0) o.dash = [6, 4];
       series.push(o);
     });
@@ -220,13 +222,13 @@
     function frame(now) {
       if (playing && anim) {
         if (last !== null) t += ((now - last) / 1000) * speed;
-        if (t > t1) t = t0;
+        if (t > t1) t = anim.periodic ? t0 + ((t - t0) % Math.max(t1 - t0, 1e-9)) : t0;
         scrub.value = String(Math.round((1000 * (t - t0)) / Math.max(t1 - t0, 1e-9)));
       }
       last = now;
       surface(t);
       place(t);
-      clock.textContent = anim ? "t = " + t.toFixed(1) + " s of " + t1.toFixed(0) + " s" : clock.textContent;
+      if (anim) clock.textContent = anim.periodic ? "t = " + t.toFixed(2) + " s (one period of the steady motion, looped)" : "t = " + t.toFixed(1) + " s of " + t1.toFixed(0) + " s";
       controls.update();
       renderer.render(scene, camera);
       R.frames += 1;

@@ -18,8 +18,10 @@
 //!   [`MAX_FRAMES`] frames, interpolated linearly in between;
 //! * numbers are written with 6 significant digits.
 //!
-//! Bodies are drawn from `--mesh BODY=FILE` (GDF, STL, NEMOH: the mesh `wec bem` ran on) or,
-//! without one, as the axisymmetric stand-in of [`wec_case::view::body_shape`].
+//! Bodies are drawn from `--mesh BODY=FILE` (GDF, STL, NEMOH: e.g. the mesh `wec bem` ran on),
+//! else from the mesh the case's own BEM solved (`mesh = FILE` or `geometry = {...}` in the
+//! case, [`wec_case::Case::meshes`]), else as the axisymmetric stand-in of
+//! [`wec_case::view::body_shape`] (WAMIT data, the analytic hemisphere, HydroData files).
 //!
 //! A case that fails writes nothing; the output file is written once, atomically, by the
 //! output policy of [`wec_waves::files`], and an existing file is replaced only when it is
@@ -105,13 +107,21 @@ pub fn run(a: &ReportArgs) -> Result<Report> {
         charts.extend(time_charts(&case, tr));
         anim = animation(&case, tr);
     }
+    if results.time.is_none() {
+        anim = harmonic_animation(&case, &results.stats);
+    }
     charts.extend(hydro_charts(&case));
 
     let mut bodies = Vec::new();
     for (bi, b) in case.system.assembly.bodies().iter().enumerate() {
-        let (mesh, how) = match bodies_mesh.get(&b.name) {
-            Some((m, p)) => (m.clone(), format!("mesh {}", p.display())),
-            None => match view::body_shape(&case, bi) {
+        let from_case = case.meshes.get(&b.name);
+        let (mesh, how) = match (bodies_mesh.get(&b.name), from_case) {
+            (Some((m, p)), _) => (m.clone(), format!("mesh {}", p.display())),
+            (None, Some(m)) => (
+                m.clone(),
+                "the wetted surface the case's BEM solved (mesh = FILE or geometry)".to_string(),
+            ),
+            (None, None) => match view::body_shape(&case, bi) {
                 Some(s) => (
                     stand_in_mesh(&s)?,
                     format!(
@@ -660,6 +670,27 @@ fn animation(case: &Case, tr: &TimeRun) -> Value {
         "ramp": ramp,
         "bodies": bodies,
     })
+}
+
+/// The animation of a frequency-domain run in a regular wave: one period of the steady
+/// motion ([`view::harmonic_motion`], 48 frames), looped by the page; `null` otherwise.
+fn harmonic_animation(case: &Case, stats: &wec_case::Stats) -> Value {
+    let Some((t, x)) = view::harmonic_motion(case, stats, 48) else {
+        return Value::Null;
+    };
+    let asm = &case.system.assembly;
+    let bodies: Vec<Value> = (0..asm.bodies().len())
+        .map(|bi| {
+            let mut modes = serde_json::Map::new();
+            for (i, d) in asm.dofs().iter().enumerate() {
+                if d.body == bi {
+                    modes.insert(d.mode.name().to_string(), json!(sig_vec(&x[i])));
+                }
+            }
+            Value::Object(modes)
+        })
+        .collect();
+    json!({"t": sig_vec(&t), "stride": 1, "ramp": 0.0, "bodies": bodies, "periodic": true})
 }
 
 /// Freeboard [m] drawn above the waterline on a stand-in shape (display only; the model
