@@ -308,10 +308,12 @@ pub fn solve_bodies(
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("case");
+    // The provenance names the file, not the directory (no machine path in outputs).
+    let cache_name = format!("{stem}.bem-{key}.json");
     let cache_path = case_path
         .parent()
         .unwrap_or(Path::new("."))
-        .join(format!("{stem}.bem-{key}.json"));
+        .join(&cache_name);
     let what = format!(
         "wec bem: {} ({} frequencies {:.4}–{:.4} rad/s, symmetry {symmetry:?}, depth {})",
         prepared
@@ -334,7 +336,7 @@ pub fn solve_bodies(
             return Ok(Solved {
                 meshes,
                 data: d,
-                description: format!("{what}; read from the cache {}", cache_path.display()),
+                description: format!("{what}; read from the cache {cache_name} beside the case"),
             });
         }
     }
@@ -352,7 +354,7 @@ pub fn solve_bodies(
     data.source = what.clone();
     let note = if settings.cache {
         match wec_hydro::io::write_hydro_json(&data, &cache_path) {
-            Ok(()) => format!("; solved, cached in {}", cache_path.display()),
+            Ok(()) => format!("; solved, cached in {cache_name} beside the case"),
             Err(e) => format!("; solved (cache not written: {e})"),
         }
     } else {

@@ -347,3 +347,19 @@ fn rm3_identities_through_the_checks_module() {
     );
     assert!(h.worst < 1e-2, "{}", h.worst);
 }
+
+/// The import checks accept the RM3 set as written by WAMIT: the spar's yaw radiates nothing
+/// (an axisymmetric body), its B is round-off of either sign (|B| ≤ 2e-11 against a pitch peak
+/// of ≈ 1e9 N·m·s/rad), which the positivity check must not take for a sign error; the real
+/// DOFs are still checked (the Capytaine RM3 file, whose spar is unresolved, stays refused in
+/// formats_netcdf.rs).
+#[test]
+fn import_checks_accept_the_rm3_set_with_a_non_radiating_yaw() {
+    let opts = wec_hydro::formats::ReadOptions {
+        density: Some(RHO),
+        ..Default::default()
+    };
+    let (_, report) = wec_hydro::formats::read_checked(&data_dir().join("rm3.out"), &opts)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(report.refusal().is_none(), "{:?}", report.refusal());
+}

@@ -106,10 +106,9 @@ def test_capytaine_convention_low_frequency_heave():
 
 
 def read_rm3_wamit():
-    # force=True: the import checks of wec_hydro refuse the RM3 WAMIT set for the spar's yaw
-    # damping, which is numerical noise (|B| ~ 1e-11 against its own peak of the same size),
-    # as `wec hydro show data/rm3/rm3.out` does; reported, not a matter of the bindings.
-    return wec.read_hydro(RM3_WAMIT, force=True)
+    # No force: the import checks accept the set (the spar's yaw, whose damping is round-off
+    # of either sign, radiates nothing and is not taken for a sign error).
+    return wec.read_hydro(RM3_WAMIT)
 
 
 def test_read_wamit_in_capytaine_layout():
