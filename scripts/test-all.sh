@@ -4,7 +4,8 @@
 # virtual environment made here from tests/python/requirements.txt and
 # crates/wec-py/requirements.txt (the package's wheel is built with maturin in the same cargo
 # target directory, so only the extension module itself is compiled again, and installed
-# there), then the browser test of `wec report` in tests/browser (headless Chromium driven by
+# there), then Capytaine 3.0's post-processing on wec's datasets (tests/capytaine, in a venv
+# of its own: capytaine needs pandas < 3), then the browser test of `wec report` in tests/browser (headless Chromium driven by
 # playwright-core, pinned in tests/browser/package-lock.json and installed here by `npm ci`).
 # A missing tool is an error, never a skip: this script needs cargo, CPython >= 3.9 with venv,
 # node >= 18 with npm, and Chromium at /usr/bin/chromium or $CHROMIUM (Debian: apt-get install
@@ -50,6 +51,13 @@ wheel=$(ls -t "$wheels"/wec-*.whl 2>/dev/null | head -n 1)
 
 # pytest exits 5 when it collects nothing: that is a failure here too (set -e).
 "$venv/bin/python" -m pytest tests/python crates/wec-py/tests -q
+
+echo "== Capytaine's post-processing on wec's datasets: venv .venv-capytaine, tests/capytaine"
+cvenv=.venv-capytaine
+[ -x "$cvenv/bin/python" ] || "$PY" -m venv "$cvenv"
+"$cvenv/bin/python" -m pip install -q --disable-pip-version-check -r tests/capytaine/requirements.txt
+"$cvenv/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall --no-deps "$wheel"
+"$cvenv/bin/python" -m pytest tests/capytaine -q
 
 echo "== browser: tests/browser (wec report in headless Chromium)"
 (cd tests/browser && npm ci --silent --no-audit --no-fund)
