@@ -411,23 +411,49 @@ pub fn prepare_mesh(
             ))
         }
     };
-    let full = m.full();
-    let part = if sym == m.symmetry {
+    let mut full = m.full();
+    // Panels lying in the free surface z = 0 are an interior lid, as WAMIT's irregular-frequency
+    // removal (IRR = 1) has them in the .gdf: take them out of the wetted surface and use them
+    // as the lid.
+    let tol = 1e-6 * full.size().max(1e-300);
+    let (surface, wetted): (Vec<_>, Vec<_>) = full
+        .faces
+        .iter()
+        .partition(|f| f.indices().iter().all(|&v| full.vertices[v].z.abs() <= tol));
+    let mut file_lid = None;
+    let part = if !surface.is_empty() && !wetted.is_empty() {
+        let wet = Mesh {
+            vertices: full.vertices.clone(),
+            faces: wetted,
+        }
+        .compacted();
+        file_lid = Some(
+            Mesh {
+                vertices: full.vertices.clone(),
+                faces: surface,
+            }
+            .compacted(),
+        );
+        full = wet;
+        SymmetricMesh::from_full(&full, sym)?
+    } else if sym == m.symmetry {
         m
     } else {
         SymmetricMesh::from_full(&full, sym)?
     };
     // Check before building the lid, for a clear message on a bad mesh.
     full.check(&[])?;
-    let lid = if opts.lid {
-        let l = lid_from_waterline(&full, 2).map_err(|e| {
-            BemError::Mesh(format!(
-                "cannot build the interior lid from the waterline ({e}); solve without a lid"
-            ))
-        })?;
-        Some(lid_part(&l, part.symmetry))
-    } else {
-        None
+    let lid = match (opts.lid, file_lid) {
+        (false, _) => None,
+        (true, Some(l)) => Some(lid_part(&l, part.symmetry)),
+        (true, None) => {
+            let l = lid_from_waterline(&full, 2).map_err(|e| {
+                BemError::Mesh(format!(
+                    "cannot build the interior lid from the waterline ({e}); solve without a lid"
+                ))
+            })?;
+            Some(lid_part(&l, part.symmetry))
+        }
     };
     Ok(PreparedMesh {
         mesh: part,

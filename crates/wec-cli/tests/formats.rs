@@ -273,3 +273,50 @@ fn wec_bem_on_the_cylinder_mesh_agrees_with_wamit() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `wec bem` on the very mesh WAMIT solved (`cyl.gdf`, 1344 low-order panels, its z = 0
+/// interior free-surface panels taken as the lid, as WAMIT's IRR = 1 uses them; header lines
+/// with trailing labels "ULEN GRAV", as Rhino writes them) against WAMIT's own coefficients at
+/// ω = 2 rad/s, depth 3 m. Same mesh, same constant-panel method: the difference is only the
+/// evaluation of the influence integrals and of the finite-depth Green function (measured
+/// 0.002 % in A33, 0.007 % in B33); bound 0.1 %.
+#[test]
+fn wec_bem_on_wamits_own_gdf_reproduces_wamit() {
+    let bem = json_of(&[
+        "bem",
+        "--mesh",
+        data("cylinder/wamit/cyl.gdf").as_str(),
+        "--omega",
+        "2",
+        "--depth",
+        "3",
+        "--density",
+        "1000",
+        "--gravity",
+        "9.81",
+        "--dofs",
+        "heave",
+        "--json",
+    ]);
+    let wamit = json_of(&[
+        "hydro",
+        "show",
+        data("cylinder/wamit/cyl.out").as_str(),
+        "--json",
+    ]);
+    let womega: Vec<f64> = wamit["omega"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let kw = womega.iter().position(|x| (x - 2.0).abs() < 1e-4).unwrap();
+    for key in ["added_mass", "radiation_damping"] {
+        let b = bem[key][0][0][0].as_f64().unwrap();
+        let a = wamit[key][kw][2][2].as_f64().unwrap();
+        assert!(
+            (b / a - 1.0).abs() < 1e-3,
+            "{key}: wec bem {b} vs WAMIT {a}"
+        );
+    }
+}

@@ -108,13 +108,6 @@ pub fn read_stl_bytes(bytes: &[u8], name: &str) -> Result<Mesh, BemError> {
     Mesh::new(vertices, faces)
 }
 
-/// Numbers on the lines of a text, with their 1-based line numbers.
-fn numbers(s: &str) -> impl Iterator<Item = (usize, &str)> {
-    s.lines()
-        .enumerate()
-        .flat_map(|(i, l)| l.split_whitespace().map(move |w| (i + 1, w)))
-}
-
 fn parse_num<T: std::str::FromStr>(
     tok: Option<(usize, &str)>,
     name: &str,
@@ -141,8 +134,17 @@ pub fn read_gdf_str(s: &str, name: &str) -> Result<SymmetricMesh, BemError> {
     let mut lines = s.lines();
     lines.next(); // title
     let body: String = lines.collect::<Vec<_>>().join("\n");
-    // Keep line numbers: the title is line 1.
-    let mut toks = numbers(&body).map(|(l, w)| (l + 1, w));
+    // Keep line numbers: the title is line 1. WAMIT reads the header line by line (Fortran
+    // list-directed), so text after its numbers is a comment ("1 9.81  ULEN GRAV", as Rhino's
+    // export writes): keep the first two numbers of lines 2 and 3 and the first of line 4.
+    let mut toks = body.lines().enumerate().flat_map(|(i, l)| {
+        let keep = match i {
+            0 | 1 => 2,
+            2 => 1,
+            _ => usize::MAX,
+        };
+        l.split_whitespace().take(keep).map(move |w| (i + 2, w))
+    });
     let _ulen: f64 = parse_num(toks.next(), name, "ULEN (a number)")?;
     let _grav: f64 = parse_num(toks.next(), name, "GRAV (a number)")?;
     let isx: i64 = parse_num(toks.next(), name, "ISX (0 or 1)")?;
