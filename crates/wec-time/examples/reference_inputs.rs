@@ -60,7 +60,9 @@ fn main() {
     let vol1 = run.pto.initial_vol1;
     let pto = HydraulicPto::new(hyd, charge, vol1).unwrap();
     // CPU per 2-h run at dt = 0.1 s (after one warm-up), nothing recorded.
-    run_once(&sim, &pto).unwrap();
+    let warm = run_once(&sim, &pto).unwrap().1;
+    let (rhs, events) = (warm.rhs_evaluations, warm.summary.events);
+    let event_forces = warm.event_force_evaluations;
     let mut cpu = Vec::new();
     for _ in 0..reps {
         let c0 = cpu_time();
@@ -91,6 +93,7 @@ fn main() {
          \"gas_constant\": {},\n  \"theta1\": {:.17e},\n  \"theta2\": {:.17e},\n  \
          \"vol1\": {vol1:.17e},\n  \"duration\": 7200.0,\n  \"wec_mean_power\": {{{}}},\n  \
          \"wec_cpu_per_run_s\": {cpu_median:.6e},\n  \"wec_cpu_runs_s\": [{}],\n  \
+         \"wec_rhs_per_run\": {rhs},\n  \"wec_event_forces_per_run\": {event_forces},\n  \"wec_events_per_run\": {events},\n  \
          \"thermal_runs\": {}\n}}\n",
         Hydrodynamics::hydrostatic_stiffness(&h)[(0, 0)],
         hyd.ram_area,

@@ -296,4 +296,10 @@ pub struct SimulationResult {
     pub events: Vec<Event>,
     /// The energy audit of the whole run.
     pub energy: EnergyAudit,
+    /// Right-hand-side evaluations of the run (the solver's unit of cost: four per RK4 step,
+    /// plus those of the event location).
+    pub rhs_evaluations: u64,
+    /// Evaluations of the forces alone for an event function (the holding force against
+    /// the release level while held): cheaper than a right-hand side.
+    pub event_force_evaluations: u64,
 }

@@ -46,13 +46,35 @@
 //!   reverses at once (slip in the direction of `f_h`);
 //! * **release** — in stick, `|f_h| − R Φ` reaches 0: slip in the direction of `f_h`.
 //!
-//! An event is detected at the end of a step (or at its midpoint from the RK4 stages) and
-//! located by the Illinois (modified regula falsi) method on the event function, each trial
-//! re-integrating from the start of the sub-step with one RK4 step of the trial length, to
-//! `10⁻¹⁰ h`. Integration then restarts from the event in the new mode. There is therefore
+//! An event is detected at the end of a step (or at its midpoint from the RK4 stages).
+//!
+//! # Event location
+//! The event is located in two stages.
+//! 1. On the **dense output** of the sub-step's RK4 stages,
+//!    `y(θ) = y₀ + σ[b₁(θ) k₁ + b₂(θ)(k₂ + k₃) + b₄(θ) k₄]` with
+//!    `b₁ = θ − 3θ²/2 + 2θ³/3`, `b₂ = θ² − 2θ³/3`, `b₄ = −θ²/2 + 2θ³/3` (third order
+//!    uniformly in θ, equal to the RK4 step at θ = 1): the Illinois (modified regula falsi)
+//!    method on the event function along it, stopped when its step in θ is below
+//!    `max(10⁻¹⁰ h/σ, 10⁻⁹)`. For a stop the event function `s dᵀξ'(θ)` is a cubic in θ and
+//!    costs no right-hand side; for a release each value costs one evaluation of the forces
+//!    (not of the whole right-hand side) at the interpolated state.
+//! 2. **Exact trials**, each one RK4 step of length θσ from the start of the sub-step, by
+//!    Newton steps from that zero with the dense output's slope (then the secant of the
+//!    trials), aimed `½·10⁻¹⁰ h` past the zero; the bracket of trials on either side is kept
+//!    (a step leaving it falls back to regula falsi). A release is accepted on the first
+//!    trial past the zero by at most `10⁻¹⁰ h` (the slip it starts then has a force at least
+//!    `RΦ`, so it cannot stop again at once). A stop is accepted on the first trial within
+//!    `10⁻⁶ h` ([`STOP_TOLERANCE`]) of it on either side: the stroke velocity is then set to
+//!    exactly zero, and a stop located `δ` late or early leaves a state error of order
+//!    `ξ'' δ²` (the stroke moves `½ ξ'' δ²` in that time), `10⁻¹⁴` of a stroke at these
+//!    tolerances. A trial past the zero is needed for a release, not for a stop.
+//!
+//! A stop costs ≈ 5 right-hand sides (mostly one or two trials of 3), a release ≈ 12 (force
+//! evaluations and trials) on the §3.7.5 case, against ≈ 27 for the Illinois method on trial
+//! steps alone. Integration then restarts from the event in the new mode. There is therefore
 //! no chattering (a mode persists until its own event) and no creep while held (the held
-//! coordinate is never integrated). The event search lengthens the step only where an
-//! event occurs. At most 16 events per step are processed (a warning is issued beyond).
+//! coordinate is never integrated). At most 16 events per step are processed (a warning is
+//! issued beyond).
 //!
 //! # Divergence detection
 //! An unstable model (a negative total stiffness, reactive control without a stabilising
@@ -774,6 +796,10 @@ struct Coul {
 
 const MAX_EVENTS: usize = 16;
 
+/// Tolerance of a located stop, as a fraction of the time step (module docs, "Event
+/// location"): the state error it leaves is second order in it.
+const STOP_TOLERANCE: f64 = 1e-6;
+
 struct Runner<'a> {
     sim: &'a Simulation,
     pto: &'a dyn Pto,
@@ -817,6 +843,13 @@ struct Runner<'a> {
     k: [Vec<f64>; 4],
     yt: Vec<f64>,
     bufs: [Vec<f64>; 4],
+    /// The stages of the last full RK4 sub-step (its dense output, module docs).
+    kd: [Vec<f64>; 4],
+    /// Right-hand-side evaluations so far ([`SimulationResult::rhs_evaluations`]).
+    rhs_calls: u64,
+    /// Evaluations of the forces only, for an event function
+    /// ([`SimulationResult::event_force_evaluations`]).
+    event_rhs_calls: u64,
     events: usize,
     event_log: Vec<Event>,
     event_warned: bool,
@@ -979,6 +1012,14 @@ impl<'a> Runner<'a> {
                 vec![0.0; len],
                 vec![0.0; len],
             ],
+            kd: [
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+                vec![0.0; len],
+            ],
+            rhs_calls: 0,
+            event_rhs_calls: 0,
             events: 0,
             event_log: Vec::new(),
             event_warned: false,
@@ -1046,8 +1087,10 @@ impl<'a> Runner<'a> {
         }
     }
 
-    /// Right-hand side at `t_n + tau`; also sets the auxiliary quantities.
-    fn deriv(&mut self, tau: f64, y: &[f64], mode: Contact, dy: &mut [f64]) {
+    /// The forces of the right-hand side at `t_n + tau` (excitation, memory force without
+    /// the mass correction, smooth PTO force, Coulomb level and, in stick, the holding
+    /// force): all an event function needs. Returns whether a single DOF is held.
+    fn forces(&mut self, tau: f64, y: &[f64], mode: Contact) -> bool {
         let n = self.n;
         let m = self.m;
         let sim = self.sim;
@@ -1131,6 +1174,21 @@ impl<'a> Runner<'a> {
                 }
             }
         }
+        stick_one
+    }
+
+    /// Right-hand side at `t_n + tau`; also sets the auxiliary quantities.
+    fn deriv(&mut self, tau: f64, y: &[f64], mode: Contact, dy: &mut [f64]) {
+        self.rhs_calls += 1;
+        let stick_one = self.forces(tau, y, mode);
+        let n = self.n;
+        let m = self.m;
+        let sim = self.sim;
+        let h = sim.dt;
+        let t = self.step as f64 * h + tau;
+        let x = &y[..n];
+        let v = &y[n..2 * n];
+        let z = &y[2 * n..2 * n + m];
         if stick_one {
             self.a[0] = 0.0;
         } else {
@@ -1207,8 +1265,10 @@ impl<'a> Runner<'a> {
     }
 
     /// One RK4 step of length `sigma` from `(tau, y0)` into `out`; `k1_ready` when `self.k[0]`
-    /// already holds the derivative at `(tau, y0)`. Returns the minimum over the midpoint
-    /// stages of the event function of `mode` (for detection).
+    /// already holds the derivative at `(tau, y0)` (and, for a full sub-step, the holding
+    /// force of the last derivative evaluation is that at `(tau, y0)`). Returns the event
+    /// function of `mode` at the start (meaningful only when that derivative was the last
+    /// evaluated) and its minimum over the midpoint stages (for detection).
     fn rk4(
         &mut self,
         tau: f64,
@@ -1217,13 +1277,14 @@ impl<'a> Runner<'a> {
         mode: Contact,
         k1_ready: bool,
         out: &mut [f64],
-    ) -> f64 {
+    ) -> (f64, f64) {
         let mut k = std::mem::take(&mut self.k);
         let mut yt = std::mem::take(&mut self.yt);
         let mut mid_event = f64::INFINITY;
         if !k1_ready {
             self.deriv(tau, y0, mode, &mut k[0]);
         }
+        let start_event = self.event_value(y0, mode);
         let hs = 0.5 * sigma;
         for q in 0..self.len {
             yt[q] = y0[q] + hs * k[0][q];
@@ -1245,7 +1306,7 @@ impl<'a> Runner<'a> {
         }
         self.k = k;
         self.yt = yt;
-        mid_event
+        (start_event, mid_event)
     }
 
     /// Event function of `mode` at the state `y` (positive: no event). For stick it uses the
@@ -1263,9 +1324,8 @@ impl<'a> Runner<'a> {
     /// Event function at the end state `y` of a trial (evaluates the holding force for stick).
     fn event_at(&mut self, tau: f64, y: &[f64], mode: Contact) -> f64 {
         if mode == Contact::Stick {
-            let mut d = std::mem::take(&mut self.k[3]);
-            self.deriv(tau, y, mode, &mut d);
-            self.k[3] = d;
+            self.event_rhs_calls += 1;
+            self.forces(tau, y, mode);
         }
         self.event_value(y, mode)
     }
@@ -1287,15 +1347,186 @@ impl<'a> Runner<'a> {
 
     /// Mode after the stroke has stopped (or at t = 0 with zero stroke velocity).
     fn mode_after_stop(&mut self, tau: f64, y: &[f64]) -> Contact {
-        let mut d = std::mem::take(&mut self.k[3]);
-        self.deriv(tau, y, Contact::Stick, &mut d);
-        self.k[3] = d;
+        self.event_rhs_calls += 1;
+        self.forces(tau, y, Contact::Stick);
         let c = self.coul.as_ref().expect("Coulomb element");
         if self.lambda.abs() <= c.r * self.phi {
             Contact::Stick
         } else {
             Contact::Slip(if self.lambda < 0.0 { 1.0 } else { -1.0 })
         }
+    }
+
+    /// The dense output of the last full RK4 sub-step (stages in `self.kd`) from `y0` over
+    /// `sigma`, at the fraction `theta` of it, into `out` (module docs, "Event location").
+    fn dense(&self, sigma: f64, theta: f64, y0: &[f64], out: &mut [f64]) {
+        let (b1, b2, b4) = dense_weights(theta);
+        let [k1, k2, k3, k4] = &self.kd;
+        for q in 0..self.len {
+            out[q] = y0[q] + sigma * (b1 * k1[q] + b2 * (k2[q] + k3[q]) + b4 * k4[q]);
+        }
+    }
+
+    /// Locate the first zero of the event function of `mode` in `(0, θ_hi]` of the sub-step
+    /// `(τ, σ)` from `ystart` (module docs, "Event location"): `f_lo > 0` is its value at the
+    /// start, `f_hi ≤ 0` at `θ_hi`, where the state is `yhi`. On return `yhi` holds the state
+    /// of the accepted trial (the event function ≤ 0 there, at most the tolerance past the
+    /// zero) and the returned value is its θ.
+    #[allow(clippy::too_many_arguments)]
+    fn locate(
+        &mut self,
+        tau: f64,
+        sigma: f64,
+        ystart: &[f64],
+        mode: Contact,
+        (mut th_lo, mut f_lo): (f64, f64),
+        (mut th_hi, mut f_hi): (f64, f64),
+        yhi: &mut [f64],
+        ytry: &mut [f64],
+    ) -> f64 {
+        let h = self.sim.dt;
+        let tol = 1e-10 * h / sigma;
+        let tol_stop = STOP_TOLERANCE * h / sigma;
+        // 1. The zero of the event function along the dense output: Illinois, stopped on
+        //    the step in θ. For slip the event function is linear in the state, a cubic in
+        //    θ; for stick each value needs one right-hand side at the interpolated state.
+        let slip = match (mode, &self.coul) {
+            (Contact::Slip(s), Some(c)) => {
+                let n = self.n;
+                let dot = |k: &[f64]| s * (0..n).map(|i| c.d[i] * k[n + i]).sum::<f64>();
+                let [k1, k2, k3, k4] = &self.kd;
+                Some([dot(k1), dot(k2) + dot(k3), dot(k4)])
+            }
+            _ => None,
+        };
+        let g_dense = |this: &mut Self, th: f64, ybuf: &mut [f64]| -> f64 {
+            match slip {
+                Some([c1, c23, c4]) => {
+                    let (b1, b2, b4) = dense_weights(th);
+                    f_lo + sigma * (b1 * c1 + b2 * c23 + b4 * c4)
+                }
+                None => {
+                    this.dense(sigma, th, ystart, ybuf);
+                    this.event_at(tau + th * sigma, ybuf, mode)
+                }
+            }
+        };
+        let (mut a_lo, mut ga_lo, mut a_hi, mut ga_hi) = (th_lo, f_lo, th_hi, f_hi);
+        let mut guess = None;
+        if th_hi < 1.0 {
+            // The upper end was found by a half step: the dense output's value there.
+            ga_hi = g_dense(self, a_hi, ytry);
+        }
+        if ga_lo > 0.0 && ga_hi <= 0.0 {
+            let mut side = 0i32;
+            let mut last: Option<(f64, f64)> = None;
+            let mut slope = (ga_hi - ga_lo) / (a_hi - a_lo);
+            let mut th = a_lo;
+            for _ in 0..60 {
+                let mut next = if ga_hi < 0.0 {
+                    (a_lo * ga_hi - a_hi * ga_lo) / (ga_hi - ga_lo)
+                } else {
+                    a_hi
+                };
+                if !(next > a_lo && next <= a_hi) {
+                    next = 0.5 * (a_lo + a_hi);
+                }
+                let step = (next - th).abs();
+                th = next;
+                let g = g_dense(self, th, ytry);
+                if let Some((tp, gp)) = last {
+                    if tp != th {
+                        slope = (g - gp) / (th - tp);
+                    }
+                }
+                last = Some((th, g));
+                if g > 0.0 {
+                    a_lo = th;
+                    ga_lo = g;
+                    if side == 1 {
+                        ga_hi *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    a_hi = th;
+                    ga_hi = g;
+                    if side == -1 {
+                        ga_lo *= 0.5;
+                    }
+                    side = -1;
+                }
+                if step <= tol.max(1e-9) || a_hi - a_lo <= tol || g == 0.0 {
+                    break;
+                }
+            }
+            if let Some([c1, c23, c4]) = slip {
+                let (d1, d2, d4) = dense_weight_slopes(th);
+                slope = sigma * (d1 * c1 + d2 * c23 + d4 * c4);
+            }
+            guess = Some((th, slope));
+        }
+        // 2. Exact trials (one RK4 step from the start of the sub-step each), Newton steps
+        //    with the slope of the dense output (then the secant of the trials) aimed half
+        //    the tolerance past the zero; stop on a trial past the zero by at most the
+        //    tolerance, or a bracket narrower than it. The bracket is kept: a step that
+        //    leaves it falls back to regula falsi.
+        let (mut th, mut slope) = guess.unwrap_or_else(|| {
+            let th = (th_lo * f_hi - th_hi * f_lo) / (f_hi - f_lo);
+            (th, (f_hi - f_lo) / (th_hi - th_lo))
+        });
+        let mut last: Option<(f64, f64)> = None;
+        for _ in 0..80 {
+            if !(th > th_lo && th < th_hi) {
+                th = if f_lo > 0.0 && f_hi < 0.0 {
+                    (th_lo * f_hi - th_hi * f_lo) / (f_hi - f_lo)
+                } else {
+                    0.5 * (th_lo + th_hi)
+                };
+                if !(th > th_lo && th < th_hi) {
+                    th = 0.5 * (th_lo + th_hi);
+                }
+            }
+            self.rk4(tau, th * sigma, ystart, mode, true, ytry);
+            let f = self.event_at(tau + th * sigma, ytry, mode);
+            if let Some((tp, fp)) = last {
+                if tp != th && f != fp {
+                    slope = (f - fp) / (th - tp);
+                }
+            }
+            last = Some((th, f));
+            let newton = if slope < 0.0 && slope.is_finite() {
+                Some(th - f / slope)
+            } else {
+                None
+            };
+            let past = f <= 0.0;
+            if past {
+                th_hi = th;
+                f_hi = f;
+                yhi.copy_from_slice(ytry);
+            } else {
+                th_lo = th;
+                f_lo = f;
+            }
+            let dist = newton.map_or(f64::INFINITY, |r| (th - r).abs());
+            // A stop may be accepted on either side of the zero: the stroke velocity is
+            // then set to zero, so the error is second order in the distance (module docs).
+            let done = match mode {
+                Contact::Slip(_) => dist <= tol_stop,
+                _ => past && dist <= tol,
+            };
+            if done {
+                if !past {
+                    yhi.copy_from_slice(ytry);
+                }
+                return th;
+            }
+            if th_hi - th_lo <= tol {
+                break;
+            }
+            th = newton.map_or(f64::NAN, |r| r + 0.5 * tol);
+        }
+        th_hi
     }
 
     /// Advance from t_n to t_n + h (k[0] holds the derivative at the start).
@@ -1312,7 +1543,7 @@ impl<'a> Runner<'a> {
             if sigma <= 1e-12 * h {
                 break;
             }
-            let mid = self.rk4(tau, sigma, ystart, *mode, first, yend);
+            let (f_lo, mid) = self.rk4(tau, sigma, ystart, *mode, first, yend);
             first = false;
             if *mode == Contact::Free || n_events >= MAX_EVENTS {
                 if n_events >= MAX_EVENTS && !self.event_warned {
@@ -1329,65 +1560,30 @@ impl<'a> Runner<'a> {
                 std::mem::swap(ystart, yend);
                 break;
             }
+            // The stages of this sub-step: its dense output for the event location.
+            for (d, k) in self.kd.iter_mut().zip(&self.k) {
+                d.copy_from_slice(k);
+            }
             // Detection at the end, or at the midpoint when the stages show an event.
             let f_end = self.event_at(tau + sigma, yend, *mode);
             let mut hi = None;
             if f_end <= 0.0 {
+                yhi.copy_from_slice(yend);
                 hi = Some((1.0, f_end));
             } else if mid <= 0.0 {
                 // k[0] still holds the derivative at (τ, y_start).
                 self.rk4(tau, 0.5 * sigma, ystart, *mode, true, ytry);
                 let f_mid = self.event_at(tau + 0.5 * sigma, ytry, *mode);
                 if f_mid <= 0.0 {
+                    yhi.copy_from_slice(ytry);
                     hi = Some((0.5, f_mid));
                 }
             }
-            let Some((mut th_hi, mut f_hi)) = hi else {
+            let Some(hi) = hi else {
                 std::mem::swap(ystart, yend);
                 break;
             };
-            // Locate with the Illinois method on θ ∈ [0, θ_hi]; every trial re-integrates
-            // from (τ, y_start), whose derivative stays in k[0].
-            let mut th_lo = 0.0;
-            let mut f_lo = self.event_at(tau, ystart, *mode);
-            let tol = 1e-10 * h / sigma;
-            let mut side = 0i32;
-            if th_hi == 1.0 {
-                yhi.copy_from_slice(yend);
-            } else {
-                yhi.copy_from_slice(ytry);
-            }
-            for _ in 0..80 {
-                if th_hi - th_lo <= tol {
-                    break;
-                }
-                let mut th = if f_lo > 0.0 && f_hi < 0.0 {
-                    (th_lo * f_hi - th_hi * f_lo) / (f_hi - f_lo)
-                } else {
-                    0.5 * (th_lo + th_hi)
-                };
-                if !(th > th_lo && th < th_hi) {
-                    th = 0.5 * (th_lo + th_hi);
-                }
-                self.rk4(tau, th * sigma, ystart, *mode, true, ytry);
-                let f = self.event_at(tau + th * sigma, ytry, *mode);
-                if f > 0.0 {
-                    th_lo = th;
-                    f_lo = f;
-                    if side == 1 {
-                        f_hi *= 0.5;
-                    }
-                    side = 1;
-                } else {
-                    th_hi = th;
-                    f_hi = f;
-                    yhi.copy_from_slice(ytry);
-                    if side == -1 {
-                        f_lo *= 0.5;
-                    }
-                    side = -1;
-                }
-            }
+            let th_hi = self.locate(tau, sigma, ystart, *mode, (0.0, f_lo), hi, yhi, ytry);
             n_events += 1;
             self.events += 1;
             tau += th_hi * sigma;
@@ -1749,8 +1945,34 @@ impl<'a> Runner<'a> {
             coulomb_stroke_max: self.coul.as_ref().map(|_| stroke_max),
             events: std::mem::take(&mut self.event_log),
             energy,
+            rhs_evaluations: self.rhs_calls,
+            event_force_evaluations: self.event_rhs_calls,
         })
     }
+}
+
+/// Weights `(b₁, b₂ = b₃, b₄)` of the classical RK4 stages in its dense output at the
+/// fraction θ of the step, `y(θ) = y₀ + σ Σ b_i(θ) k_i` (third order uniformly in θ,
+/// `b(1) = (1/6, 1/3, 1/6)`; module docs, "Event location").
+#[inline]
+fn dense_weights(th: f64) -> (f64, f64, f64) {
+    let (t2, t3) = (th * th, th * th * th);
+    (
+        th - 1.5 * t2 + (2.0 / 3.0) * t3,
+        t2 - (2.0 / 3.0) * t3,
+        -0.5 * t2 + (2.0 / 3.0) * t3,
+    )
+}
+
+/// Derivatives `d b_i / dθ` of [`dense_weights`].
+#[inline]
+fn dense_weight_slopes(th: f64) -> (f64, f64, f64) {
+    let t2 = th * th;
+    (
+        1.0 - 3.0 * th + 2.0 * t2,
+        2.0 * th - 2.0 * t2,
+        -th + 2.0 * t2,
+    )
 }
 
 /// Two dot products `Σ_k w_c[k] h[k]`, c = 0, 1 (kernels stored one after the other, each

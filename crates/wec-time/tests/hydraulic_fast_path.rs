@@ -1,6 +1,7 @@
 //! The faster time-domain path (issue 12: two history dot products per step instead of three,
-//! the Filon sums of the memory function by interleaved rotations) against the numbers of
-//! the solver before it, on the §3.7.5 hydraulic case with a fixed gas charge.
+//! the Filon sums of the memory function by interleaved rotations, the stick–slip events
+//! located on the RK4 dense output first) against the numbers of the solver before it, on
+//! the §3.7.5 hydraulic case with a fixed gas charge.
 //!
 //! The pinned values are those of `wec time --radius 5 --spectrum pm --hs 1.5 --te 11
 //! --duration 7200 --pto hydraulic --ram-area 0.01767 --gas-mass-hp 150 --gas-mass-lp 30
@@ -47,7 +48,12 @@ fn fixed_charge_2h_run_agrees_with_the_solver_before_to_1e_6() {
             ..Default::default()
         };
         let sim = Simulation::with_memory(&h, &mem, &wave, &cfg).unwrap();
-        run_once(&sim, &pto).unwrap().0.mean_power
+        let (summary, result) = run_once(&sim, &pto).unwrap();
+        println!(
+            "dt = {dt} s: {} right-hand sides, {} force evaluations for events, {} events",
+            result.rhs_evaluations, result.event_force_evaluations, result.summary.events
+        );
+        summary.mean_power
     };
     let p1 = power(0.1);
     let p2 = power(0.05);
