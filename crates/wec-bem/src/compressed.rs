@@ -18,11 +18,27 @@
 //!   water). Admissible blocks are stored as low-rank products `U V` (`m × k`, `k × n`), the
 //!   rest (near field) densely.
 //! * **Adaptive cross approximation.** `U V` is built from `k` rows and `k` columns of the
-//!   block, chosen by partial pivoting (Bebendorf 2000; Bebendorf & Rjasanow 2003), stopped
-//!   when two successive crosses are small, `‖u_k‖ ‖v_k‖ ≤ ε ‖U V‖_F` ([`AcaOptions`]): only `k (m + n)`
-//!   entries of the block are evaluated, with exactly the quadrature rules of the dense
-//!   assembly, so the compressed matrix approximates the dense matrix entry by entry (the
-//!   ACA stopping test is on the Frobenius norm of each block).
+//!   block, chosen by partial pivoting (Bebendorf 2000; Bebendorf & Rjasanow 2003), with
+//!   exactly the quadrature rules of the dense assembly, so the compressed matrix
+//!   approximates the dense matrix entry by entry; only `O(k (m + n))` entries of the block
+//!   are evaluated.
+//! * **What bounds the block error.** Partial pivoting stops when two successive crosses
+//!   are small, `‖u_k‖ ‖v_k‖ ≤ ε ‖U V‖_F` ([`AcaOptions::aca_tolerance`]), an estimate of
+//!   the Frobenius error that only sees the rows and columns the pivots reached. On flat
+//!   faces it is blind: panels in one plane see each other under a zero solid angle, so a
+//!   block of the double-layer kernel between the two faces of a thin plate is
+//!   `[[0, X], [Y, 0]]`, pivoting started in `X` never leaves it, and `Y` was dropped (the
+//!   flap defect of docs/performance.md: 66 blocks 10–80 % off on a 1 440-panel flap,
+//!   A55/B55 up to 84 % off at 3 840). Before a block is accepted its residual is therefore
+//!   evaluated on sampled rows and columns — the unused row and column where `U V` is
+//!   smallest (where an unexplored part must be) and a pseudo-random one of each — and each
+//!   must satisfy `m ‖r_i‖² ≤ ε² ‖U V‖_F²` (`n ‖r_j‖²` for a column; for a random row the
+//!   unbiased estimate of `‖B − U V‖_F² ≤ ε² ‖U V‖_F²`); a failing sample becomes the next
+//!   pivot, until one round of samples passes. A block whose rank would exceed half its
+//!   smaller side is stored densely. The result is not a proven bound (no sampling of
+//!   `O(k)` entries can bound the error of an arbitrary block) but it is checked: on the
+//!   thin flap and the barge every compressed block of `S` and `A` is measured against its
+//!   dense entries in the tests (largest relative Frobenius error 0.7–1.7 ε).
 //! * **Frequency reuse.** The near-field blocks of the Rankine part (with the free-surface
 //!   and sea-bed images of the kernel, frequency-independent, the expensive exact panel
 //!   integrals) are computed once per run; at each frequency only the wave part is added
@@ -362,8 +378,141 @@ impl HMatrix {
     }
 }
 
-/// Partially pivoted ACA of an `m × n` block given by `row(i, out)` and `col(j, out)`;
-/// `None` when the rank would exceed `max_rank` (the caller stores the block densely).
+/// A small deterministic pseudo-random generator (SplitMix64) for the sampled check of
+/// [`aca`]: reproducible runs, no dependency.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// Uniform in `0..n` (`n > 0`).
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// The crosses of an ACA so far: `U = [u_1 … u_k]`, `V = [v_1 … v_k]`.
+struct Crosses {
+    us: Vec<Vec<C>>,
+    vs: Vec<Vec<C>>,
+    /// `‖u_l‖²`, `‖v_l‖²`.
+    nu2: Vec<f64>,
+    nv2: Vec<f64>,
+    /// `‖U Vᵀ‖_F²`, updated exactly with every cross.
+    norm2: f64,
+}
+
+impl Crosses {
+    /// Residual of row `i` (`a` holds the row of the block on entry, its residual on exit).
+    fn residual_row(&self, i: usize, a: &mut [C]) {
+        for (u, v) in self.us.iter().zip(&self.vs) {
+            let ui = u[i];
+            for (r, vv) in a.iter_mut().zip(v) {
+                *r -= ui * vv;
+            }
+        }
+    }
+    /// Residual of column `j`.
+    fn residual_col(&self, j: usize, a: &mut [C]) {
+        for (u, v) in self.us.iter().zip(&self.vs) {
+            let vj = v[j];
+            for (c, uu) in a.iter_mut().zip(u) {
+                *c -= vj * uu;
+            }
+        }
+    }
+    /// Append the cross `u vᵀ`; returns `‖u‖² ‖v‖²`.
+    fn push(&mut self, u: Vec<C>, v: Vec<C>) -> f64 {
+        let nu2: f64 = u.iter().map(|x| x.norm_sqr()).sum();
+        let nv2: f64 = v.iter().map(|x| x.norm_sqr()).sum();
+        let mut cross = 0.0;
+        for (ul, vl) in self.us.iter().zip(&self.vs) {
+            let a: C = ul.iter().zip(&u).map(|(p, q)| p.conj() * q).sum();
+            let b: C = vl.iter().zip(&v).map(|(p, q)| p.conj() * q).sum();
+            cross += (a * b).re;
+        }
+        self.norm2 += nu2 * nv2 + 2.0 * cross;
+        self.us.push(u);
+        self.vs.push(v);
+        self.nu2.push(nu2);
+        self.nv2.push(nv2);
+        nu2 * nv2
+    }
+    fn rank(&self) -> usize {
+        self.us.len()
+    }
+}
+
+/// Among the indices with `!skip[k]`, the one whose row (or column) of `U Vᵀ` is smallest,
+/// `Σ_l |w_l[k]|² s_l` (`w = u`, `s = ‖v‖²` for rows), ties broken by a random start.
+fn least_explored(w: &[Vec<C>], s: &[f64], skip: &[bool], rng: &mut SplitMix) -> Option<usize> {
+    let n = skip.len();
+    if n == 0 {
+        return None;
+    }
+    let start = rng.below(n);
+    let mut best: Option<(usize, f64)> = None;
+    for off in 0..n {
+        let k = (start + off) % n;
+        if skip[k] {
+            continue;
+        }
+        let weight: f64 = w.iter().zip(s).map(|(wl, sl)| wl[k].norm_sqr() * sl).sum();
+        if best.is_none_or(|(_, b)| weight < b) {
+            best = Some((k, weight));
+        }
+    }
+    best.map(|b| b.0)
+}
+
+/// A random index with `!skip[k]` other than `not`, if any (a few draws, then a scan).
+fn random_unused(skip: &[bool], not: Option<usize>, rng: &mut SplitMix) -> Option<usize> {
+    let n = skip.len();
+    let ok = |k: usize| !skip[k] && Some(k) != not;
+    for _ in 0..8 {
+        let k = rng.below(n);
+        if ok(k) {
+            return Some(k);
+        }
+    }
+    let start = rng.below(n);
+    (0..n).map(|o| (start + o) % n).find(|&k| ok(k))
+}
+
+/// The index of the largest `|v_k|` with `!used[k]`, `None` if all those are zero.
+fn argmax_unused(v: &[C], used: &[bool]) -> Option<usize> {
+    let (mut kbest, mut best) = (None, 0.0);
+    for (k, (c, &u)) in v.iter().zip(used).enumerate() {
+        if !u && c.norm_sqr() > best {
+            best = c.norm_sqr();
+            kbest = Some(k);
+        }
+    }
+    kbest
+}
+
+/// Partially pivoted ACA of an `m × n` block given by `row(i, out)` and `col(j, out)`, with
+/// an a-posteriori sampled check; `None` when the rank would exceed `max_rank` (the caller
+/// then stores the block densely).
+///
+/// Crosses are added by partial pivoting (the next row is the largest entry of the newest
+/// column among unused rows) until two successive crosses are small,
+/// `‖u_k‖ ‖v_k‖ ≤ ε ‖U Vᵀ‖_F`. That test only sees the rows and columns the pivots have
+/// reached: on a block of the double-layer kernel between the two faces of a thin plate,
+/// `[[0, X], [Y, 0]]` (coplanar panels see each other under a zero solid angle), pivoting
+/// started in `X` never leaves it, and `Y` is dropped entirely. So before a block is
+/// accepted its residual `R = B − U Vᵀ` is evaluated on sampled rows and columns — the unused
+/// row and column where `U Vᵀ` is smallest (where an unexplored part would be) and one
+/// random unused row and column — and each must satisfy `m ‖R_i,:‖² ≤ ε² ‖U Vᵀ‖_F²`
+/// (rows; `n ‖R_:,j‖²` for columns; for a random row this is the unbiased estimate of
+/// `‖R‖_F² ≤ ε² ‖U Vᵀ‖_F²`). The worst failing sample becomes the next pivot row (for a
+/// column, its largest unused entry) and the crosses continue; the check is repeated with
+/// new samples until one round passes.
 fn aca(
     m: usize,
     n: usize,
@@ -372,98 +521,109 @@ fn aca(
     eps: f64,
     max_rank: usize,
 ) -> Option<LowRank> {
-    let mut us: Vec<Vec<C>> = Vec::new();
-    let mut vs: Vec<Vec<C>> = Vec::new();
+    let mut x = Crosses {
+        us: Vec::new(),
+        vs: Vec::new(),
+        nu2: Vec::new(),
+        nv2: Vec::new(),
+        norm2: 0.0,
+    };
     let mut used_row = vec![false; m];
     let mut used_col = vec![false; n];
-    let mut norm2 = 0.0f64;
-    let mut i = 0usize;
     let mut rbuf = vec![C::new(0.0, 0.0); n];
     let mut cbuf = vec![C::new(0.0, 0.0); m];
-    let mut zero_rows = 0;
+    let mut rng = SplitMix(((m as u64) << 32) ^ n as u64 ^ 0x5eed);
     let mut small = 0;
+    let mut i = 0usize;
     loop {
         used_row[i] = true;
         row(i, &mut rbuf);
-        for (u, v) in us.iter().zip(&vs) {
-            let a = u[i];
-            for (r, vv) in rbuf.iter_mut().zip(v) {
-                *r -= a * vv;
-            }
-        }
-        let (mut jbest, mut best) = (usize::MAX, 0.0);
-        for (j, r) in rbuf.iter().enumerate() {
-            if !used_col[j] && r.norm_sqr() > best {
-                best = r.norm_sqr();
-                jbest = j;
-            }
-        }
-        if jbest == usize::MAX || best == 0.0 {
-            // A zero residual row: try another row; stop when several in a row vanish.
-            zero_rows += 1;
-            match (0..m).find(|&k| !used_row[k]) {
-                Some(k) if zero_rows < 4 => {
-                    i = k;
-                    continue;
+        x.residual_row(i, &mut rbuf);
+        let converged = match argmax_unused(&rbuf, &used_col) {
+            // A zero residual row (e.g. coplanar panels under the double-layer kernel):
+            // nothing to add here; the check decides whether the block is done.
+            None => true,
+            Some(j) => {
+                used_col[j] = true;
+                let inv = rbuf[j].inv();
+                let v: Vec<C> = rbuf.iter().map(|r| r * inv).collect();
+                col(j, &mut cbuf);
+                x.residual_col(j, &mut cbuf);
+                let size2 = x.push(cbuf.clone(), v);
+                if x.rank() >= max_rank {
+                    return None;
                 }
-                _ => break,
+                // Two successive small crosses (one can be small by accident).
+                if size2 <= eps * eps * x.norm2.max(0.0) {
+                    small += 1;
+                } else {
+                    small = 0;
+                }
+                small >= 2
             }
-        }
-        zero_rows = 0;
-        let j = jbest;
-        used_col[j] = true;
-        let inv = rbuf[j].inv();
-        let v: Vec<C> = rbuf.iter().map(|r| r * inv).collect();
-        col(j, &mut cbuf);
-        for (u, vv) in us.iter().zip(&vs) {
-            let a = vv[j];
-            for (c, uu) in cbuf.iter_mut().zip(u) {
-                *c -= a * uu;
-            }
-        }
-        let u = cbuf.clone();
-        let nu2: f64 = u.iter().map(|x| x.norm_sqr()).sum();
-        let nv2: f64 = v.iter().map(|x| x.norm_sqr()).sum();
-        let mut cross = 0.0;
-        for (ul, vl) in us.iter().zip(&vs) {
-            let a: C = ul.iter().zip(&u).map(|(p, q)| p.conj() * q).sum();
-            let b: C = vl.iter().zip(&v).map(|(p, q)| p.conj() * q).sum();
-            cross += (a * b).re;
-        }
-        norm2 += nu2 * nv2 + 2.0 * cross;
-        us.push(u);
-        vs.push(v);
-        // Stop after two successive small crosses (one can be small by accident, e.g. on
-        // a row of coplanar panels, where the double-layer kernel vanishes).
-        if nu2 * nv2 <= eps * eps * norm2.max(0.0) {
-            small += 1;
-            if small >= 2 {
-                break;
-            }
-        } else {
+        };
+        let next = if converged {
             small = 0;
+            check(&x, m, n, row, col, eps, &used_row, &used_col, &mut rng)
+        } else {
+            let last = x.us.last().expect("a cross was added");
+            argmax_unused(last, &used_row)
+        };
+        match next {
+            Some(k) => i = k,
+            None => break,
         }
-        if us.len() >= max_rank {
-            return None;
-        }
-        // Next row: the largest entry of the newest column among the unused rows.
-        let (mut ibest, mut best) = (usize::MAX, -1.0);
-        for (k, c) in us.last().expect("pushed").iter().enumerate() {
-            if !used_row[k] && c.norm_sqr() > best {
-                best = c.norm_sqr();
-                ibest = k;
-            }
-        }
-        if ibest == usize::MAX {
-            break;
-        }
-        i = ibest;
     }
-    let k = us.len();
+    let k = x.rank();
     Some(LowRank {
-        u: Mat::from_fn(m, k, |a, l| us[l][a]),
-        v: Mat::from_fn(n, k, |b, l| vs[l][b]),
+        u: Mat::from_fn(m, k, |a, l| x.us[l][a]),
+        v: Mat::from_fn(n, k, |b, l| x.vs[l][b]),
     })
+}
+
+/// The sampled check of [`aca`]: `None` when the sampled residuals are within ε, else the
+/// next pivot row.
+#[allow(clippy::too_many_arguments)]
+fn check(
+    x: &Crosses,
+    m: usize,
+    n: usize,
+    row: &dyn Fn(usize, &mut [C]),
+    col: &dyn Fn(usize, &mut [C]),
+    eps: f64,
+    used_row: &[bool],
+    used_col: &[bool],
+    rng: &mut SplitMix,
+) -> Option<usize> {
+    let limit = eps * eps * x.norm2.max(0.0);
+    let mut worst: Option<(usize, f64)> = None;
+    let mut consider = |k: usize, score: f64| {
+        if score > limit && worst.is_none_or(|(_, w)| score > w) {
+            worst = Some((k, score));
+        }
+    };
+    let r1 = least_explored(&x.us, &x.nv2, used_row, rng);
+    let r2 = random_unused(used_row, r1, rng);
+    let mut rbuf = vec![C::new(0.0, 0.0); n];
+    for i in [r1, r2].into_iter().flatten() {
+        row(i, &mut rbuf);
+        x.residual_row(i, &mut rbuf);
+        let r2: f64 = rbuf.iter().map(|c| c.norm_sqr()).sum();
+        consider(i, m as f64 * r2);
+    }
+    let c1 = least_explored(&x.vs, &x.nu2, used_col, rng);
+    let c2 = random_unused(used_col, c1, rng);
+    let mut cbuf = vec![C::new(0.0, 0.0); m];
+    for j in [c1, c2].into_iter().flatten() {
+        col(j, &mut cbuf);
+        x.residual_col(j, &mut cbuf);
+        let c2: f64 = cbuf.iter().map(|c| c.norm_sqr()).sum();
+        // The pivot row of a failing column: its largest entry among unused rows.
+        if let Some(i) = argmax_unused(&cbuf, used_row) {
+            consider(i, n as f64 * c2);
+        }
+    }
+    worst.map(|w| w.0)
 }
 
 /// The entries of the solver's matrices at field point `i` and panel `j` (original indices).
@@ -920,6 +1080,12 @@ impl BlockJacobi {
         BlockJacobi { n: st.nb, blocks }
     }
 
+    /// `out = op(M) rhs`, `op` the transpose when `transpose`, conjugated by `conj`.
+    fn solve_into(&self, mut out: MatMut<'_, C>, rhs: MatRef<'_, C>, transpose: bool, conj: Conj) {
+        out.copy_from(rhs);
+        self.solve(out, transpose, conj);
+    }
+
     fn solve(&self, mut rhs: MatMut<'_, C>, transpose: bool, conj: Conj) {
         for (start, len, lu) in &self.blocks {
             let sub = rhs.rb_mut().subrows_mut(*start, *len);
@@ -944,13 +1110,11 @@ impl LinOp<C> for BlockJacobi {
     fn ncols(&self) -> usize {
         self.n
     }
-    fn apply(&self, mut out: MatMut<'_, C>, rhs: MatRef<'_, C>, _par: Par, _s: &mut MemStack) {
-        out.copy_from(rhs);
-        self.solve(out, false, Conj::No);
+    fn apply(&self, out: MatMut<'_, C>, rhs: MatRef<'_, C>, _: Par, _: &mut MemStack) {
+        self.solve_into(out, rhs, false, Conj::No);
     }
-    fn conj_apply(&self, mut out: MatMut<'_, C>, rhs: MatRef<'_, C>, _p: Par, _s: &mut MemStack) {
-        out.copy_from(rhs);
-        self.solve(out, false, Conj::Yes);
+    fn conj_apply(&self, out: MatMut<'_, C>, rhs: MatRef<'_, C>, _: Par, _: &mut MemStack) {
+        self.solve_into(out, rhs, false, Conj::Yes);
     }
 }
 
@@ -958,51 +1122,19 @@ impl BiLinOp<C> for BlockJacobi {
     fn transpose_apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
         StackReq::EMPTY
     }
-    fn transpose_apply(
-        &self,
-        mut out: MatMut<'_, C>,
-        rhs: MatRef<'_, C>,
-        _p: Par,
-        _s: &mut MemStack,
-    ) {
-        out.copy_from(rhs);
-        self.solve(out, true, Conj::No);
+    fn transpose_apply(&self, out: MatMut<'_, C>, rhs: MatRef<'_, C>, _: Par, _: &mut MemStack) {
+        self.solve_into(out, rhs, true, Conj::No);
     }
-    fn adjoint_apply(
-        &self,
-        mut out: MatMut<'_, C>,
-        rhs: MatRef<'_, C>,
-        _p: Par,
-        _s: &mut MemStack,
-    ) {
-        out.copy_from(rhs);
-        self.solve(out, true, Conj::Yes);
+    fn adjoint_apply(&self, out: MatMut<'_, C>, rhs: MatRef<'_, C>, _: Par, _: &mut MemStack) {
+        self.solve_into(out, rhs, true, Conj::Yes);
     }
 }
 
-impl Precond<C> for BlockJacobi {
-    fn apply_in_place_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-    fn apply_in_place(&self, rhs: MatMut<'_, C>, _par: Par, _s: &mut MemStack) {
-        self.solve(rhs, false, Conj::No);
-    }
-    fn conj_apply_in_place(&self, rhs: MatMut<'_, C>, _par: Par, _s: &mut MemStack) {
-        self.solve(rhs, false, Conj::Yes);
-    }
-}
+// The in-place forms use faer's defaults (a copy into a temporary, then the operator
+// above): one `nb × k` copy per application, negligible against the H-matrix product.
+impl Precond<C> for BlockJacobi {}
 
-impl BiPrecond<C> for BlockJacobi {
-    fn transpose_apply_in_place_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
-        StackReq::EMPTY
-    }
-    fn transpose_apply_in_place(&self, rhs: MatMut<'_, C>, _par: Par, _s: &mut MemStack) {
-        self.solve(rhs, true, Conj::No);
-    }
-    fn adjoint_apply_in_place(&self, rhs: MatMut<'_, C>, _par: Par, _s: &mut MemStack) {
-        self.solve(rhs, true, Conj::Yes);
-    }
-}
+impl BiPrecond<C> for BlockJacobi {}
 
 /// Statistics of one compressed solve.
 #[derive(Clone, Copy, Debug, Default)]
@@ -1097,4 +1229,140 @@ pub(crate) fn a_entry(geo: &Geometry, e: &Entries<'_>, kernel: &Kernel, i: usize
         Kernel::Finite(g) => g.wavenumber(),
     };
     wave(geo, kernel, kw, i, j).1 + ar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::green::DeepWaterGreen;
+    use crate::mesh::generate::{lid_from_waterline, rectangular_box, thin_plate};
+    use crate::solver::{build_geometry, wave_images, Body, Problem};
+    use crate::symmetry::Symmetry;
+
+    /// Relative Frobenius error of `lr` against the block `f(i, j)`.
+    fn block_error(m: usize, n: usize, f: &dyn Fn(usize, usize) -> C, lr: &LowRank) -> f64 {
+        let (mut e2, mut n2) = (0.0, 0.0);
+        for i in 0..m {
+            for j in 0..n {
+                let ap: C = (0..lr.u.ncols()).map(|l| lr.u[(i, l)] * lr.v[(j, l)]).sum();
+                e2 += (f(i, j) - ap).norm_sqr();
+                n2 += f(i, j).norm_sqr();
+            }
+        }
+        (e2 / n2).sqrt()
+    }
+
+    fn run_aca(m: usize, n: usize, f: &dyn Fn(usize, usize) -> C, eps: f64) -> Option<LowRank> {
+        let row =
+            |i: usize, out: &mut [C]| out.iter_mut().enumerate().for_each(|(j, o)| *o = f(i, j));
+        let col =
+            |j: usize, out: &mut [C]| out.iter_mut().enumerate().for_each(|(i, o)| *o = f(i, j));
+        aca(m, n, &row, &col, eps, m.min(n) / 2)
+    }
+
+    /// The failure of plain partial pivoting: a block `[[0, X], [Y, 0]]` (the double-layer
+    /// kernel between the two faces of a thin plate, coplanar panels seeing each other under
+    /// a zero solid angle). Pivoting started in `X` never reaches `Y`; the sampled check must
+    /// find it. `X`, `Y`: `1/|x − ξ|` of two well-separated point sets (smooth, low rank).
+    #[test]
+    fn aca_finds_both_parts_of_a_block_with_disjoint_supports() {
+        let (m, n) = (40, 36);
+        let p =
+            |k: usize, off: f64| Point::new(off + 0.1 * (k % 6) as f64, 0.13 * (k / 6) as f64, 0.0);
+        let f = move |i: usize, j: usize| {
+            // Rows 0..20 couple with columns 18..36 only, rows 20..40 with columns 0..18.
+            if (i < 20) == (j < 18) {
+                return C::new(0.0, 0.0);
+            }
+            let scale = if i < 20 { 1.0 } else { 0.5 };
+            C::new(scale / (p(i, 0.0) - p(j, 5.0)).norm(), 0.0)
+        };
+        let eps = 1e-6;
+        let lr = run_aca(m, n, &f, eps).expect("low rank");
+        let err = block_error(m, n, &f, &lr);
+        assert!(err < 10.0 * eps, "error {err:.2e} at rank {}", lr.u.ncols());
+    }
+
+    fn geometry(mesh: crate::Mesh, lid: crate::Mesh) -> Geometry {
+        let body = Body::new("body", mesh)
+            .with_modes(&[wec_hydro::Mode::Pitch])
+            .with_lid(lid);
+        let problem = Problem {
+            bodies: vec![body],
+            symmetry: Symmetry::None,
+        };
+        build_geometry(&problem).unwrap().0
+    }
+
+    /// Number of low-rank blocks of `S` and `A` (Rankine + deep-water wave part at
+    /// wavenumber `kw`) of `geo` with default options, and the largest relative Frobenius
+    /// error of one against its dense entries.
+    fn worst_block_error(geo: &Geometry, kw: f64) -> (usize, f64) {
+        let opts = AcaOptions::default();
+        let st = Structure::new(geo, geo.nb + geo.nl, &opts);
+        let entries = Entries::new(geo, &wave_images(wec_waves::Depth::Infinite));
+        let rankine = RankineH::new(&st, &entries, true);
+        let kernel = Kernel::Deep(DeepWaterGreen::new(kw).unwrap());
+        let mats = FreqMatrices::new(
+            geo,
+            &st,
+            &rankine,
+            &entries,
+            &kernel,
+            opts.aca_tolerance,
+            true,
+        );
+        let (mut worst, mut blocks) = (0.0f64, 0);
+        for (b, &[r0, r1, c0, c1]) in st.blocks.iter().enumerate() {
+            let (rp, cp) = (&st.rows.perm[r0..r1], &st.cols.perm[c0..c1]);
+            for (which, h) in [(Which::S, &mats.s), (Which::A, &mats.a)] {
+                let BlockData::LowRank(lr) = &h.data[b] else {
+                    continue;
+                };
+                let f = |ii: usize, jj: usize| {
+                    let (i, j) = (rp[ii], cp[jj]);
+                    let (s, a) = entries.rankine(i, j);
+                    let (ws, wa) = wave(geo, &kernel, kw, i, j);
+                    match which {
+                        Which::S => ws + s,
+                        Which::A => wa + a,
+                    }
+                };
+                worst = worst.max(block_error(r1 - r0, c1 - c0, &f, lr));
+                blocks += 1;
+            }
+        }
+        (blocks, worst)
+    }
+
+    /// Every low-rank block of `S` and `A` (ω = 1 rad/s, deep water) against its dense
+    /// entries: relative Frobenius error ≤ 10 ε. ACA's test estimates the error (it is not a
+    /// bound), hence the margin; measured 0.7 ε (flap), 1.7 ε (barge). On the thin flap of
+    /// the whole-mesh benchmark (18 m wide, 1.8 m thick, 9 m draught; 896 panels and its
+    /// lid) the blocks were up to 77 % off before the sampled check; the 632-panel box
+    /// barge of tests/compressed.rs is the second case.
+    #[test]
+    fn every_compressed_block_meets_its_tolerance() {
+        let eps = AcaOptions::default().aca_tolerance;
+        let plate = thin_plate(18.0, 1.8, 9.0, 28, 14).unwrap();
+        let plate_lid = lid_from_waterline(&plate, 2).unwrap();
+        let barge = rectangular_box(4.0, 2.0, 1.0, 20, 10, 6).unwrap();
+        let barge_lid = lid_from_waterline(&barge, 4).unwrap();
+        for (name, geo, kw) in [
+            ("flap", geometry(plate, plate_lid), 1.0 / 9.81),
+            ("barge", geometry(barge, barge_lid), 1.0 / 9.81),
+        ] {
+            let (blocks, worst) = worst_block_error(&geo, kw);
+            println!(
+                "{name}: {blocks} low-rank blocks, largest relative error {:.2} ε",
+                worst / eps
+            );
+            assert!(blocks >= 10, "{name}: {blocks} low-rank blocks");
+            assert!(
+                worst <= 10.0 * eps,
+                "{name}: largest block error {:.2e}",
+                worst
+            );
+        }
+    }
 }

@@ -57,11 +57,11 @@
 //! matrices are stored as H-matrices with adaptive cross approximation and the system is
 //! solved by LSMR ([`crate::compressed`]): the same entries and the same least-squares
 //! problem, to the tolerances of [`AcaOptions`] (the tests compare both routes to 1e-4 on a
-//! barge and a hemisphere; measured differences are ~1e-7). It is experimental: on a thin
-//! flap of 3 840 panels it was found 10–84 % off the dense codes, a defect not yet
-//! understood (docs/performance.md), so [`LinearSolver::Auto`] never chooses it — a mesh
-//! whose dense solve exceeds the memory limit is refused, and the message names the
-//! compressed route.
+//! barge, a thin flap and a hemisphere; measured differences are 1e-10–3e-8). A defect
+//! found on a thin flap (ACA blind to the coupling of the plate's two faces; 10–84 % off at
+//! 3 840 panels) is fixed by a sampled check of every low-rank block ([`crate::compressed`]).
+//! [`LinearSolver::Auto`] stays dense; a mesh whose dense solve exceeds the memory limit is
+//! refused, and the message names the compressed route.
 
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -239,7 +239,7 @@ impl Image {
 
 /// Images integrated exactly at a finite frequency (the terms the Green functions of
 /// [`crate::green`] exclude): the free-surface mirror, and in depth `h` the sea-bed mirror.
-fn wave_images(depth: Depth) -> Vec<Image> {
+pub(crate) fn wave_images(depth: Depth) -> Vec<Image> {
     let mut v = vec![Image {
         flip: true,
         shift: 0.0,
@@ -397,9 +397,7 @@ pub const COMPRESSED_MIN_PANELS: usize = 3000;
 /// The linear algebra of a solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinearSolver {
-    /// [`LinearSolver::Dense`]: the compressed route is taken only on request while its
-    /// defect on thin bodies (a flap of 3840 panels 10–84 % off the dense codes; see
-    /// docs/performance.md) is not understood, so a default run never returns its numbers.
+    /// [`LinearSolver::Dense`]: the compressed route is taken only on request.
     Auto,
     /// Dense influence matrices, LU (least squares through LU + Woodbury, or QR, with a lid).
     Dense,
@@ -692,8 +690,7 @@ fn check_memory(problem: &Problem, n_omega: usize) -> Result<(), BemError> {
         &format!(
             "dense influence matrices, {concurrent} frequency solve(s) in parallel; meshes \
              without symmetry of {COMPRESSED_MIN_PANELS} panels or more can be tried with the \
-             experimental compressed solver, WEC_BEM_SOLVER=compressed (wrong on a thin flap: \
-             docs/performance.md)"
+             compressed solver, WEC_BEM_SOLVER=compressed"
         ),
     )
     .map_err(|e| BemError::Resource(e.to_string()))
@@ -766,7 +763,7 @@ fn validate_options(o: &SolverOptions) -> Result<SolverOptions, BemError> {
 }
 
 /// Check the meshes and lay out the panels.
-fn build_geometry(problem: &Problem) -> Result<(Geometry, Vec<Hydrostatics>), BemError> {
+pub(crate) fn build_geometry(problem: &Problem) -> Result<(Geometry, Vec<Hydrostatics>), BemError> {
     let symmetry = problem.symmetry.validated()?;
     if problem.bodies.is_empty() {
         return Err(BemError::out_of_range("bodies", 0, "at least one body"));

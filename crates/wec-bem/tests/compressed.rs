@@ -5,7 +5,7 @@
 //! two tolerances allow with margin: the error of φ is at most about cond(A) · (ε + tol),
 //! and cond(A) of this second-kind equation with lid rows is of order 10–100.
 
-use wec_bem::mesh::generate::{hemisphere, lid_from_waterline, rectangular_box};
+use wec_bem::mesh::generate::{hemisphere, lid_from_waterline, rectangular_box, thin_plate};
 use wec_bem::{
     solve_with_solver, BemResults, Body, LinearSolver, Mesh, Problem, SolverOptions, Symmetry,
 };
@@ -101,5 +101,33 @@ fn compressed_matches_dense_on_a_hemisphere_in_finite_depth() {
     };
     let (ea, eb, ef, einf) = compare(&problem, &[0.8, 2.0, 4.5], &opts);
     println!("hemisphere h = 3 m: A {ea:.2e}, B {eb:.2e}, F {ef:.2e}, A(inf) {einf:.2e}");
+    assert!(ea < 1e-4 && eb < 1e-4 && ef < 1e-4 && einf < 1e-4);
+}
+
+/// The OSWEC-like thin flap of the whole-mesh benchmark (bench/capytaine/whole.py: 18 m
+/// wide, 1.8 m thick, 9 m draught, pitch about the bottom edge; 28 × 14 panels a face,
+/// 896 panels, lid), surge and pitch, head seas. Before ACA's sampled check the compressed
+/// route lost the coupling of the plate's two faces in blocks of the double-layer kernel
+/// (`compressed::aca`) and was 3 % off in B55 here (10–84 % at 3840 panels).
+#[test]
+fn compressed_matches_dense_on_a_thin_flap() {
+    let mesh = thin_plate(18.0, 1.8, 9.0, 28, 14).unwrap();
+    let lid = lid_from_waterline(&mesh, 2).unwrap();
+    let body = Body::new("flap", mesh)
+        .with_modes(&[Mode::Surge, Mode::Pitch])
+        .with_lid(lid)
+        .with_rotation_centre(wec_bem::mesh::Point::new(0.0, 0.0, -9.0));
+    let problem = Problem {
+        bodies: vec![body],
+        symmetry: Symmetry::None,
+    };
+    let opts = SolverOptions {
+        density: 1000.0,
+        gravity: 9.81,
+        headings: vec![0.0],
+        ..Default::default()
+    };
+    let (ea, eb, ef, einf) = compare(&problem, &[0.6, 1.0, 1.6], &opts);
+    println!("flap: A {ea:.2e}, B {eb:.2e}, F {ef:.2e}, A(inf) {einf:.2e}");
     assert!(ea < 1e-4 && eb < 1e-4 && ef < 1e-4 && einf < 1e-4);
 }
