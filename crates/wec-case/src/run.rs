@@ -503,14 +503,17 @@ fn sim_config(case: &Case, ts: &TimeSettings, hydraulic: bool, elements: bool) -
         ramp: (ts.ramp() > 0.0).then_some(ts.ramp()),
         averaging,
         // Force elements compute their powers from the recorded series; every other summary
-        // (the hydraulic one included) comes from the solver's own states.
+        // (the hydraulic one included) comes from the solver's own states, and the
+        // statistics of [`time_stats`] from its position statistics, except the first
+        // harmonics of a regular wave and the sampled powers of several linear PTOs.
         record_every: if elements {
             1
-        } else if !ts.series() {
+        } else if !ts.series() && !stats_need_series(case, hydraulic) {
             usize::MAX
         } else {
             ts.record_every()
         },
+        statistics_from: ts.ramp(),
         additional_mass: case.extra_mass.clone(),
         additional_stiffness: sys
             .mooring_stiffness
@@ -519,6 +522,17 @@ fn sim_config(case: &Case, ts: &TimeSettings, hydraulic: bool, elements: bool) -
             .then(|| sys.mooring_stiffness.clone()),
         ..SimulationConfig::default()
     }
+}
+
+/// Whether [`time_stats`] needs the recorded series of a case run without force elements:
+/// the first harmonics of a regular wave, or the powers of linear PTOs sampled from the
+/// series (several PTOs, or mooring dampers, without a hydraulic PTO). Otherwise the
+/// solver's summary has all it needs, and a caller without use for the series
+/// ([`TimeSettings::with_series`]) records none.
+fn stats_need_series(case: &Case, hydraulic: bool) -> bool {
+    let sys = &case.system;
+    matches!(case.sea, SeaState::Regular { .. })
+        || (!hydraulic && (sys.ptos.len() > 1 || sys.mooring_damping.iter().any(|&x| x != 0.0)))
 }
 
 /// The time domain's stability rule of every door ([`wec_hydro::validate::check_total_stiffness`]):
@@ -946,8 +960,35 @@ pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
             .collect()
     };
     let std_of = |v: &[f64]| std_dev(&after(v));
-    let std: Vec<f64> = (0..n).map(|i| std_of(&series.position[i])).collect();
-    let stroke_std: Vec<f64> = strokes.iter().map(|(y, _)| std_of(y)).collect();
+    // Without recorded series (only the first and last samples), the solver's position
+    // statistics over every step after the ramp: the same samples as a full recording.
+    let recorded = t.len() > 2 || res.summary.steps < 2;
+    let moments = &res.summary.position_statistics;
+    let std: Vec<f64> = (0..n)
+        .map(|i| {
+            if recorded {
+                std_of(&series.position[i])
+            } else {
+                moments.std(i)
+            }
+        })
+        .collect();
+    let stroke_std: Vec<f64> = if recorded {
+        strokes.iter().map(|(y, _)| std_of(y)).collect()
+    } else {
+        sys.ptos
+            .iter()
+            .map(|p| {
+                let d: Vec<f64> = p.direction.iter().copied().collect();
+                moments.std_along(&d)
+            })
+            .collect()
+    };
+    if !recorded && matches!(case.sea, SeaState::Regular { .. }) {
+        return Err(CaseError::Invalid(
+            "the first harmonics of a regular wave need the recorded series".into(),
+        ));
+    }
     let (amplitude, phase_deg, stroke_amplitude) = match &case.sea {
         SeaState::Regular { omega, .. } => {
             let w = *omega;

@@ -133,6 +133,47 @@ fn relative_hydraulic_pto_example() {
     assert!(r.stats.power[0] > 1e4, "{} W", r.stats.power[0]);
 }
 
+/// `wec run` without `[analysis] csv` records no series (issue 12): its statistics (standard
+/// deviations and 2σ amplitudes of the DOFs and of the relative stroke) come from the
+/// solver's position statistics over every step after the ramp, and equal those of the
+/// recorded series to round-off; the powers do not depend on what is recorded at all.
+#[test]
+fn rm3_hydraulic_statistics_without_series_equal_the_recorded_ones() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/rm3-hydraulic.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text.replace("duration = 1200.0", "duration = 600.0\nramp = 20.0");
+    let run_with = |series: bool| {
+        let mut case = parse(&path, &text).unwrap();
+        if let wec_case::Domain::Time(ts) = &mut case.domain {
+            *ts = ts.clone().with_series(series);
+        }
+        run(&mut case, None).unwrap()
+    };
+    let (full, bare) = (run_with(true), run_with(false));
+    let (sf, sb) = (&full.stats, &bare.stats);
+    assert_eq!(bare.time.as_ref().unwrap().result.series.len(), 2);
+    assert!(full.time.as_ref().unwrap().result.series.len() > 6000);
+    assert_eq!(sf.power, sb.power);
+    let close = |a: &[f64], b: &[f64], what: &str| {
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            assert!(*x > 0.0, "{what}: {x}");
+            assert!((x - y).abs() <= 1e-10 * x.abs(), "{what}: {x} vs {y}");
+        }
+    };
+    close(&sf.std, &sb.std, "std");
+    close(&sf.amplitude, &sb.amplitude, "amplitude");
+    close(&sf.stroke_std, &sb.stroke_std, "stroke std");
+    close(
+        &sf.stroke_amplitude,
+        &sb.stroke_amplitude,
+        "stroke amplitude",
+    );
+    let (xf, xb) = (&sf.extra[0], &sb.extra[0]);
+    assert_eq!(xf.p1_mean_bar, xb.p1_mean_bar);
+    assert_eq!(xf.events, xb.events);
+}
+
 #[test]
 fn end_stops_saturation_and_declutching() {
     // A stroke limit well inside the free stroke: the stops are hit every wave.

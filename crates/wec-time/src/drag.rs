@@ -16,8 +16,9 @@
 //! [`DragForce::new`] (one cosine per component and term per right-hand-side evaluation:
 //! ~20× the cost of a 2-DOF run with 225 components). [`DragForce::for_run`] tabulates it
 //! once on the half-step grid `t = k h/2` of the run — where RK4 evaluates it — by the
-//! three-term recurrence `c_{k+1} = 2 cos(ω_i h/2) c_k − c_{k−1}` (re-seeded from `cos` every
-//! 512 samples, round-off ~10⁻¹²), and falls back to the direct sum off the grid (events).
+//! three-term recurrence `c_{k+1} = 2 cos(ω_i h/2) c_k − c_{k−1}` of the excitation
+//! synthesis (`crate::excitation::cosine_series`, re-seeded from `cos` every 512 samples,
+//! round-off ~10⁻¹²), and falls back to the direct sum off the grid (events).
 
 use wec_freq::drag::QuadraticDrag;
 use wec_hydro::Hydrodynamics;
@@ -44,8 +45,6 @@ pub struct DragForce {
     /// Tabulated `u_w` (without ramp) at `t = k δ`: `(δ, [term][k])`.
     table: Option<(f64, Vec<Vec<f64>>)>,
 }
-
-const RESYNC: usize = 512;
 
 /// Largest table [samples over all terms] (400 MB); longer runs use the direct sum.
 const MAX_TABLE: f64 = 5.0e7;
@@ -129,46 +128,7 @@ impl DragForce {
                 if k.omega.is_empty() {
                     return Vec::new();
                 }
-                let m = k.omega.len();
-                let c2: Vec<f64> = k.omega.iter().map(|w| 2.0 * (w * delta).cos()).collect();
-                let (mut prev, mut cur) = (vec![0.0; m], vec![0.0; m]);
-                (0..len)
-                    .map(|q| {
-                        if q % RESYNC == 0 {
-                            let t = q as f64 * delta;
-                            let mut s = 0.0;
-                            for i in 0..m {
-                                prev[i] =
-                                    k.amplitude[i] * (k.omega[i] * (t - delta) + k.phase[i]).cos();
-                                cur[i] = k.amplitude[i] * (k.omega[i] * t + k.phase[i]).cos();
-                                s += cur[i];
-                            }
-                            s
-                        } else {
-                            // Four accumulators: vectorisable, fixed summation order.
-                            let mut acc = [0.0f64; 4];
-                            let mut i = 0;
-                            while i + 4 <= m {
-                                for l in 0..4 {
-                                    let nx = c2[i + l] * cur[i + l] - prev[i + l];
-                                    prev[i + l] = cur[i + l];
-                                    cur[i + l] = nx;
-                                    acc[l] += nx;
-                                }
-                                i += 4;
-                            }
-                            let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-                            while i < m {
-                                let nx = c2[i] * cur[i] - prev[i];
-                                prev[i] = cur[i];
-                                cur[i] = nx;
-                                s += nx;
-                                i += 1;
-                            }
-                            s
-                        }
-                    })
-                    .collect()
+                crate::excitation::cosine_series(&k.amplitude, &k.omega, &k.phase, 0.0, delta, len)
             })
             .collect();
         d.table = Some((delta, tables));

@@ -5,10 +5,12 @@
 //! (3.62; the phase of Γ adds to φ_i).
 //!
 //! # Synthesis cost
-//! The series is synthesised once per run on the solver grid `t_k = k h` by the three-term
-//! recurrence `u_{k+1} = 2 cos(ω_i h) u_k − u_{k−1}` for every component (two flops per
-//! component and sample, no cosine), re-synchronised from `cos` every 512 samples so that
-//! the round-off (which grows like `k ε / sin(ω_i h)`) stays below ~10⁻¹¹ of the amplitude.
+//! The series is synthesised once per run on the solver grid `t_k = k h` by
+//! [`cosine_series`], the three-term recurrence `u_{k+1} = 2 cos(ω_i h) u_k − u_{k−1}` for
+//! every component (no cosine), shared with the tabulated wave velocities of
+//! [`crate::drag`]: three flops per component and sample, in blocks of four samples by four
+//! components held in registers, re-synchronised from `cos` every 512 samples so that the
+//! round-off (which grows like `k ε / sin(ω_i h)`) stays below ~10⁻¹¹ of the amplitude.
 //! Values between grid points (RK4 half-steps, events) come from the 8-point Lagrange
 //! interpolant on the neighbouring grid samples: relative error ≈ 10⁻³ (ω h)⁸, i.e. below
 //! 2·10⁻⁸ for `ω h ≤ 0.25` (the chapter's spectrum at h = 0.1 s).
@@ -191,7 +193,8 @@ pub fn component_forces(hydro: &dyn Hydrodynamics, wave: &WaveInput) -> Vec<DVec
 }
 
 const PAD: usize = 4;
-const RESYNC: usize = 512;
+/// Samples between two re-seeds of the recurrence of [`cosine_series`] from `cos`.
+pub(crate) const RESYNC: usize = 512;
 
 /// Excitation sampled on the solver grid, with interpolation in between.
 #[derive(Clone, Debug)]
@@ -203,6 +206,95 @@ pub(crate) struct ExcitationSeries {
     ramp: Option<f64>,
     /// `f_e` at `t = (k + ½) h`, `k = 0 ..= steps`, from the interpolant.
     half: Vec<f64>,
+}
+
+/// `s_q = Σ_i a_i cos(ω_i (t₀ + q δ) + φ_i)` for `q = 0 .. len` (module docs, "Synthesis
+/// cost"): the recurrence `u_{q+1} = 2 cos(ω_i δ) u_q − u_{q−1}` per component, re-seeded
+/// from `cos` every [`RESYNC`] samples; components in lanes of four (zero-padded) and samples
+/// in blocks of four, each block's sums kept in registers. Written out rather than taken
+/// from an FFT: the components need not be commensurate with the grid (the chapter's start
+/// at 0.1√6 rad/s is irrational), and the recurrence costs three flops per component and
+/// sample with no transform length to round to.
+pub(crate) fn cosine_series(
+    amp: &[f64],
+    omega: &[f64],
+    phase: &[f64],
+    t0: f64,
+    delta: f64,
+    len: usize,
+) -> Vec<f64> {
+    const L: usize = 4;
+    let m = amp.len().min(omega.len()).min(phase.len());
+    let chunks = m.div_ceil(L);
+    let lane = |v: &[f64], c: usize| -> [f64; L] {
+        std::array::from_fn(|l| v.get(c * L + l).copied().unwrap_or(0.0))
+    };
+    let a: Vec<[f64; L]> = (0..chunks).map(|c| lane(&amp[..m], c)).collect();
+    let w: Vec<[f64; L]> = (0..chunks).map(|c| lane(&omega[..m], c)).collect();
+    let ph: Vec<[f64; L]> = (0..chunks).map(|c| lane(&phase[..m], c)).collect();
+    let c2: Vec<[f64; L]> = w
+        .iter()
+        .map(|wc| std::array::from_fn(|l| 2.0 * (wc[l] * delta).cos()))
+        .collect();
+    // u_{q−1} and u_q per component.
+    let mut u0 = vec![[0.0f64; L]; chunks];
+    let mut u1 = vec![[0.0f64; L]; chunks];
+    let mut out = vec![0.0; len];
+    let mut q = 0;
+    while q < len {
+        if q % RESYNC == 0 {
+            // Re-seed u_{q−1}, u_q from cos; s_q directly.
+            let t = t0 + q as f64 * delta;
+            let mut s = 0.0;
+            for c in 0..chunks {
+                for l in 0..L {
+                    u0[c][l] = a[c][l] * (w[c][l] * (t - delta) + ph[c][l]).cos();
+                    u1[c][l] = a[c][l] * (w[c][l] * t + ph[c][l]).cos();
+                    s += u1[c][l];
+                }
+            }
+            out[q] = s;
+            q += 1;
+            continue;
+        }
+        // Up to four samples q .. q + B − 1 before the next re-seed or the end.
+        let b = L.min(len - q).min(RESYNC - q % RESYNC);
+        let mut acc = [[0.0f64; L]; L];
+        if b == L {
+            for ((cc, x0), x1) in c2.iter().zip(u0.iter_mut()).zip(u1.iter_mut()) {
+                let (mut p, mut u) = (*x0, *x1);
+                for accj in acc.iter_mut() {
+                    let nx: [f64; L] = std::array::from_fn(|l| cc[l] * u[l] - p[l]);
+                    for l in 0..L {
+                        accj[l] += nx[l];
+                    }
+                    p = u;
+                    u = nx;
+                }
+                *x0 = p;
+                *x1 = u;
+            }
+        } else {
+            for ((cc, x0), x1) in c2.iter().zip(u0.iter_mut()).zip(u1.iter_mut()) {
+                let (mut p, mut u) = (*x0, *x1);
+                for accj in acc.iter_mut().take(b) {
+                    let nx: [f64; L] = std::array::from_fn(|l| cc[l] * u[l] - p[l]);
+                    for l in 0..L {
+                        accj[l] += nx[l];
+                    }
+                    p = u;
+                    u = nx;
+                }
+                *x0 = p;
+                *x1 = u;
+            }
+        }
+        for (j, accj) in acc.iter().take(b).enumerate() {
+            out[q + j] = (accj[0] + accj[1]) + (accj[2] + accj[3]);
+        }
+        q += b;
+    }
+    out
 }
 
 /// Lagrange weights of nodes `j = −3..=4` at the fractional position `theta`.
@@ -296,48 +388,12 @@ impl ExcitationSeries {
     ) -> Self {
         let len = steps + 1 + 2 * PAD;
         let mut data = vec![0.0; len * n];
-        let m = omega.len();
-        let c2: Vec<f64> = omega.iter().map(|w| 2.0 * (w * h).cos()).collect();
-        let mut prev = vec![0.0; m];
-        let mut cur = vec![0.0; m];
         for d in 0..n {
             let amp: Vec<f64> = forces.iter().map(|f| f[d].norm()).collect();
             let psi: Vec<f64> = forces.iter().map(|f| f[d].arg()).collect();
-            let t_of = |k: usize| (k as f64 - PAD as f64) * h;
-            for k in 0..len {
-                let s = if k % RESYNC == 0 {
-                    // Re-synchronise: u(k) and u(k−1) from cos.
-                    let t = t_of(k);
-                    let mut s = 0.0;
-                    for i in 0..m {
-                        prev[i] = amp[i] * (omega[i] * (t - h) + psi[i]).cos();
-                        cur[i] = amp[i] * (omega[i] * t + psi[i]).cos();
-                        s += cur[i];
-                    }
-                    s
-                } else {
-                    let mut acc = [0.0f64; 4];
-                    let mut i = 0;
-                    while i + 4 <= m {
-                        for l in 0..4 {
-                            let nx = c2[i + l] * cur[i + l] - prev[i + l];
-                            prev[i + l] = cur[i + l];
-                            cur[i + l] = nx;
-                            acc[l] += nx;
-                        }
-                        i += 4;
-                    }
-                    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-                    while i < m {
-                        let nx = c2[i] * cur[i] - prev[i];
-                        prev[i] = cur[i];
-                        cur[i] = nx;
-                        s += nx;
-                        i += 1;
-                    }
-                    s
-                };
-                data[k * n + d] = s;
+            let series = cosine_series(&amp, omega, &psi, -(PAD as f64) * h, h, len);
+            for (k, v) in series.into_iter().enumerate() {
+                data[k * n + d] = v;
             }
         }
         // Half-step values from the 8-point interpolant, once.
@@ -460,5 +516,28 @@ mod tests {
         assert!(worst_node < 1e-11, "node error {worst_node}");
         // ω_max h = 0.249: bound 1e-3 (ωh)^8 ≈ 1.5e-8.
         assert!(worst_mid < 2e-8, "interpolation error {worst_mid}");
+    }
+
+    /// Every sample of [`cosine_series`] — the blocks of four, the partial blocks before a
+    /// re-seed and at the end, a component count that is not a multiple of four — against
+    /// the direct sum of cosines.
+    #[test]
+    fn cosine_series_matches_the_direct_sum_at_every_sample() {
+        for (m, len) in [(1usize, 3usize), (7, 1030), (13, 2 * RESYNC + 5)] {
+            let omega: Vec<f64> = (0..m).map(|i| 0.3 + 0.11 * i as f64).collect();
+            let amp: Vec<f64> = (0..m).map(|i| 1.0 + 0.5 * i as f64).collect();
+            let phase: Vec<f64> = (0..m).map(|i| 0.7 * i as f64 - 1.0).collect();
+            let (t0, delta) = (-0.35, 0.05);
+            let s = cosine_series(&amp, &omega, &phase, t0, delta, len);
+            assert_eq!(s.len(), len);
+            let scale: f64 = amp.iter().sum();
+            for (q, v) in s.iter().enumerate() {
+                let t = t0 + q as f64 * delta;
+                let d: f64 = (0..m)
+                    .map(|i| amp[i] * (omega[i] * t + phase[i]).cos())
+                    .sum();
+                assert!((v - d).abs() < 1e-12 * scale, "m {m}, q {q}: {v} vs {d}");
+            }
+        }
     }
 }

@@ -51,7 +51,9 @@ pub use elevation::ExcitationKernel;
 pub use error::{TimeError, Warning, WarningKind};
 pub use excitation::{RecordedExcitation, WaveInput};
 pub use memory::{MemoryFunctions, MemoryOptions};
-pub use output::{EnergyAudit, Event, EventKind, SimulationResult, Summary, TimeSeries};
+pub use output::{
+    EnergyAudit, Event, EventKind, PositionStatistics, SimulationResult, Summary, TimeSeries,
+};
 pub use pto::{CoulombElement, CoulombPto, LinearPto, NoPto, PrescribedForcePto, Pto};
 pub use solver::{Averaging, RadiationMethod, Simulation, SimulationConfig};
 pub use state_space::{FitOptions, StateSpaceRadiation};

@@ -200,6 +200,53 @@ pub struct Summary {
     /// Frequency-domain power (3.30) / (3.63) of the same components for a linear PTO [W]
     /// (`None` for a non-linear PTO or calm water).
     pub frequency_domain_power: Option<f64>,
+    /// Mean and covariance of the positions over every step end from
+    /// [`crate::SimulationConfig::statistics_from`] (whatever `record_every`).
+    pub position_statistics: PositionStatistics,
+}
+
+/// Mean and covariance of the positions ξ over the step ends `t_k = k h ≥ from` (every step,
+/// whatever is recorded), accumulated by the solver with Welford's update
+/// (`δ = ξ_k − ξ̄_{k−1}`, `ξ̄_k = ξ̄_{k−1} + δ/k`, `C += δ (ξ_k − ξ̄_k)ᵀ`): the population
+/// statistics of the samples, as [`TimeSeries`] at `record_every = 1` would give them.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct PositionStatistics {
+    /// First time included [s].
+    pub from: f64,
+    /// Number of step ends included.
+    pub samples: usize,
+    /// Mean position per DOF [m or rad].
+    pub mean: Vec<f64>,
+    /// Population covariance `Σ_k (ξ_k − ξ̄)(ξ_k − ξ̄)ᵀ / samples`, row-major n × n
+    /// (symmetric) [m², m·rad, rad²].
+    pub covariance: Vec<f64>,
+}
+
+impl PositionStatistics {
+    /// Population standard deviation of the coordinate `dᵀξ` (a DOF: `d = e_i`; a relative
+    /// stroke: `e_i − e_j`), `√(dᵀ C d)` [m or rad]; NaN without samples.
+    pub fn std_along(&self, d: &[f64]) -> f64 {
+        let n = self.mean.len();
+        if self.samples == 0 || d.len() != n {
+            return f64::NAN;
+        }
+        let mut v = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                v += d[i] * self.covariance[i * n + j] * d[j];
+            }
+        }
+        v.max(0.0).sqrt()
+    }
+
+    /// Population standard deviation of DOF `i` [m or rad]; NaN without samples.
+    pub fn std(&self, i: usize) -> f64 {
+        let n = self.mean.len();
+        if self.samples == 0 || i >= n {
+            return f64::NAN;
+        }
+        self.covariance[i * n + i].max(0.0).sqrt()
+    }
 }
 
 /// Kind of a stick–slip event.

@@ -120,7 +120,9 @@ use crate::error::{positive, TimeError, Warning, WarningKind};
 use crate::excitation::{component_forces, ExcitationSeries, WaveInput};
 use crate::freq::{frequency_domain_power, FrequencyPoint};
 use crate::memory::{MemoryDiagnostics, MemoryFunctions, MemoryOptions};
-use crate::output::{EnergyAudit, Event, EventKind, SimulationResult, Summary, TimeSeries};
+use crate::output::{
+    EnergyAudit, Event, EventKind, PositionStatistics, SimulationResult, Summary, TimeSeries,
+};
 use crate::pto::Pto;
 use crate::state_space::{FitOptions, Pole, StateSpaceRadiation};
 
@@ -213,6 +215,9 @@ pub struct SimulationConfig {
     pub memory: MemoryOptions,
     /// State-space fit settings.
     pub state_space: FitOptions,
+    /// First time [s] of the position statistics of the summary
+    /// ([`crate::output::PositionStatistics`]; e.g. the end of the ramp).
+    pub statistics_from: f64,
 }
 
 impl Default for SimulationConfig {
@@ -231,6 +236,7 @@ impl Default for SimulationConfig {
             additional_stiffness: None,
             memory: MemoryOptions::default(),
             state_space: FitOptions::default(),
+            statistics_from: 0.0,
         }
     }
 }
@@ -296,6 +302,8 @@ pub struct Simulation {
     wave_power_bound: f64,
     /// Transient allowance `T` of the divergence bound [s].
     divergence_offset: f64,
+    /// First time of the position statistics [s].
+    statistics_from: f64,
 }
 
 fn check_matrix(name: &str, m: &DMatrix<f64>, n: usize) -> Result<(), TimeError> {
@@ -426,6 +434,14 @@ impl Simulation {
             if !(r.is_finite() && r >= 0.0) {
                 return Err(TimeError::out_of_range("ramp", r, "a finite number ≥ 0 s"));
             }
+        }
+        let statistics_from = config.statistics_from;
+        if !(statistics_from.is_finite() && statistics_from >= 0.0) {
+            return Err(TimeError::out_of_range(
+                "statistics_from",
+                statistics_from,
+                "a finite number ≥ 0 s",
+            ));
         }
         let mut mass = hydro.mass();
         check_matrix("mass", &mass, n)?;
@@ -712,6 +728,7 @@ impl Simulation {
             omega_max,
             wave_power_bound,
             divergence_offset,
+            statistics_from,
         })
     }
 
@@ -1813,6 +1830,11 @@ impl<'a> Runner<'a> {
         let mut z_start = y[2 * n..2 * n + m].to_vec();
         let mut z_max = vec![f64::NEG_INFINITY; m];
         let mut stroke_max = [0.0f64; 2];
+        // Position statistics (Welford; `PositionStatistics`).
+        let mut ps_count = 0usize;
+        let mut ps_mean = vec![0.0f64; n];
+        let mut ps_co = vec![0.0f64; n * n];
+        let mut ps_delta = vec![0.0f64; n];
         for step in 0..=sim.steps {
             self.step = step;
             crate::progress::report(step, sim.steps);
@@ -1827,6 +1849,19 @@ impl<'a> Runner<'a> {
                 z_start.copy_from_slice(&y[2 * n..2 * n + m]);
             }
             let t = step as f64 * h;
+            if t >= sim.statistics_from - 1e-9 {
+                ps_count += 1;
+                let kf = ps_count as f64;
+                for i in 0..n {
+                    ps_delta[i] = y[i] - ps_mean[i];
+                    ps_mean[i] += ps_delta[i] / kf;
+                }
+                for i in 0..n {
+                    for j in 0..n {
+                        ps_co[i * n + j] += ps_delta[i] * (y[j] - ps_mean[j]);
+                    }
+                }
+            }
             if step >= sim.avg_start_step {
                 stats.0 += self.p_pto;
                 stats.1 += self.p_pto * self.p_pto;
@@ -1937,6 +1972,17 @@ impl<'a> Runner<'a> {
                 held_fraction: held,
                 events: self.events,
                 frequency_domain_power: fd,
+                position_statistics: PositionStatistics {
+                    from: sim.statistics_from,
+                    samples: ps_count,
+                    covariance: (0..n * n)
+                        .map(|q| {
+                            let (i, j) = (q / n, q % n);
+                            0.5 * (ps_co[i * n + j] + ps_co[j * n + i]) / ps_count.max(1) as f64
+                        })
+                        .collect(),
+                    mean: ps_mean,
+                },
             },
             warnings,
             final_pto_state: y[2 * n..2 * n + m].to_vec(),

@@ -67,6 +67,11 @@ pub fn run(a: &RunArgs) -> Result<Report> {
             a.case.display()
         );
     }
+    // The series are recorded only for `[analysis] csv` (or where the statistics need them).
+    if let Domain::Time(ts) = &mut case.domain {
+        let csv = ts.csv().is_some();
+        *ts = ts.clone().with_series(csv);
+    }
     let results = wec_case::run(&mut case, None)?;
     if let (Some(tr), Domain::Time(ts)) = (&results.time, &case.domain) {
         if let Some(path) = ts.csv() {
