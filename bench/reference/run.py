@@ -41,6 +41,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--venv", help="virtualenv to use or create (default: a temporary one)")
     ap.add_argument("--reps", type=int, default=5, help="repetitions of each timing")
+    ap.add_argument("--fine", default="",
+                    help="comma-separated finer steps for the reference alone (equal-accuracy "
+                         "comparison), e.g. 0.1,0.0015625,0.00078125 (the finest two give its "
+                         "Richardson limit)")
     ap.add_argument("--no-build", action="store_true",
                     help="use the release binaries already in the target directory")
     args = ap.parse_args()
@@ -58,7 +62,11 @@ def main():
         wec = os.path.join(target, "release", "wec")
         inputs = os.path.join(target, "release", "examples", "reference_inputs")
         data = os.path.join(tmp, "data")
-        subprocess.run([inputs, data, str(args.reps)], check=True, capture_output=True)
+        cmd = [inputs, data, str(args.reps)]
+        if args.fine:
+            cmd.append(",".join(t for t in args.fine.split(",") if t not in ("0.1", "0.05",
+                                                                             "0.025")))
+        subprocess.run(cmd, check=True, capture_output=True)
         case = json.load(open(os.path.join(data, "case.json")))
         worker = os.path.join(HERE, "worker.py")
         ref = json.loads(subprocess.run([py, worker, data, str(args.reps)], check=True,
@@ -91,6 +99,29 @@ def main():
         print("Θ1 = {theta1:.6e}, Θ2 = {theta2:.6e}, V1(0) = {vol1:.6f} m³ "
               "(the charge of wec's Θ iteration at dt = 0.1 s, held fixed)".format(**case))
         print(f"wec CPU per run [s]: {case['wec_cpu_runs_s']}; reference: {ref['cpu_runs_s']}")
+        print(f"wec right-hand sides per 2-h run: {case.get('wec_rhs_per_run')} (+ "
+              f"{case.get('wec_event_forces_per_run')} force evaluations for events, "
+              f"{case.get('wec_events_per_run')} events)")
+        if args.fine:
+            tags = args.fine.split(",")
+            fr = json.loads(subprocess.run([py, worker, data, "fine", ",".join(tags)],
+                                           check=True, capture_output=True, text=True).stdout)
+            hs = sorted(tags, key=float)
+            p1, p2 = fr["mean_power"][hs[0]], fr["mean_power"][hs[1]]
+            r = float(hs[1]) / float(hs[0])
+            lim = p1 + (p1 - p2) / (r - 1.0)  # first order
+            wlim = case["wec_mean_power"]["0.025"]
+            werr = abs(case["wec_mean_power"]["0.1"] / wlim - 1.0)
+            print(f"reference, first-order Richardson limit from dt = {hs[0]}, {hs[1]}: "
+                  f"{lim:.10e} W ({lim / wlim - 1:+.2e} from wec at 0.025 s); wec's error at "
+                  f"dt = 0.1 s against its own 0.025-s value: {werr:.2e}")
+            print("| reference dt [s] | mean power [W] | error against its own limit | "
+                  "CPU of the run [s] | ratio to wec's CPU per run at dt = 0.1 s |")
+            print("|---:|---:|---:|---:|---:|")
+            for tag in sorted(tags, key=float, reverse=True):
+                p = fr["mean_power"][tag]
+                c = fr["cpu_run_s"][tag]
+                print(f"| {tag} | {p:.10e} | {abs(p / lim - 1):.2e} | {c:.3f} | {c / wr:.1f} |")
         print(f"whole process CPU [s]: wec {wec_proc}; reference {ref_proc}")
         del r0
     finally:

@@ -11,6 +11,9 @@ First order in h (the stick-slip switch is taken at step ends, not located).
 
 Usage: python worker.py DIR [reps]   (DIR from the reference_inputs example; prints JSON;
 reps = 0: one run at h = 0.1 s only, for the whole-process time)
+       python worker.py DIR fine TAGS  (one run at each finer step of the comma-separated
+TAGS, the excitation synthesised here from DIR/components.f64 by the three-term cosine
+recurrence re-seeded every 512 samples; CPU time of the run alone and of the synthesis)
 """
 import json
 import sys
@@ -62,8 +65,67 @@ def integrate(g, fe, h, mass, k_h, sc, gq, m1, m2, v0, gamma, th1, th2, vol1):
     return energy / (steps * h)
 
 
+@njit(cache=False, fastmath=False)
+def synthesise(omega, amp, phase, h, steps):
+    """f(k h) = sum_i amp_i cos(omega_i k h + phase_i), k = 0..steps (recurrence)."""
+    m = omega.shape[0]
+    out = np.zeros(steps + 1)
+    c2 = 2.0 * np.cos(omega * h)
+    u0 = np.zeros(m)
+    u1 = np.zeros(m)
+    for k in range(steps + 1):
+        if k % 512 == 0:
+            t = k * h
+            s = 0.0
+            for i in range(m):
+                u0[i] = amp[i] * np.cos(omega[i] * (t - h) + phase[i])
+                u1[i] = amp[i] * np.cos(omega[i] * t + phase[i])
+                s += u1[i]
+        else:
+            s = 0.0
+            for i in range(m):
+                nx = c2[i] * u1[i] - u0[i]
+                u0[i] = u1[i]
+                u1[i] = nx
+                s += nx
+        out[k] = s
+    return out
+
+
+def fine(d, tags):
+    c = json.load(open(f"{d}/case.json"))
+    comp = np.fromfile(f"{d}/components.f64", dtype="<f8")
+    m = comp.shape[0] // 3
+    omega, amp, phase = comp[:m], comp[m:2 * m], comp[2 * m:]
+    args = (c["mass_total"], c["stiffness"], c["ram_area"], c["control_g"], c["m1"], c["m2"],
+            c["v0"], c["gamma"], c["theta1"], c["theta2"], c["vol1"])
+    # Compile both on a short case first.
+    g = np.fromfile(f"{d}/g_0.1.f64", dtype="<f8")
+    synthesise(omega, amp, phase, 0.1, 100)
+    integrate(g.copy(), np.zeros(200), 0.1, *args)
+    out = {"mean_power": {}, "cpu_run_s": {}, "cpu_synthesis_s": {}}
+    for tag in tags:
+        h = float(tag)
+        steps = int(round(c["duration"] / h))
+        c0 = time.process_time()
+        fe = synthesise(omega, amp, phase, h, steps)
+        c1 = time.process_time()
+        g = np.fromfile(f"{d}/g_{tag}.f64", dtype="<f8")
+        p = integrate(g, fe, h, *args)
+        c2 = time.process_time()
+        out["mean_power"][tag] = p
+        out["cpu_run_s"][tag] = c2 - c1
+        out["cpu_synthesis_s"][tag] = c1 - c0
+        print(json.dumps({"tag": tag, "mean_power": p, "cpu_run_s": c2 - c1}), file=sys.stderr,
+              flush=True)
+    print(json.dumps(out))
+
+
 def main():
     d = sys.argv[1]
+    if len(sys.argv) > 2 and sys.argv[2] == "fine":
+        fine(d, sys.argv[3].split(","))
+        return
     reps = int(sys.argv[2]) if len(sys.argv) > 2 else 5
     c = json.load(open(f"{d}/case.json"))
     if reps == 0:

@@ -7,7 +7,12 @@
 //! CPU time per 2-h run at dt = 0.1 s) and, per dt, `g_<dt>.f64` (the memory function at
 //! `k dt` over the window) and `fe_<dt>.f64` (the excitation force at `k dt`, every step),
 //! raw little-endian `f64`.
-//! Run: `cargo run --release -p wec-time --example reference_inputs -- DIR [reps]`.
+//! With a third argument, a comma-separated list of finer steps (e.g. `0.0015625,0.00078125`),
+//! it also writes for each the memory function `g_<dt>.f64` (no `wec` run) and once the wave
+//! components `components.f64` (ω_i, then |F_i|, then arg F_i, 3 × 225 values), from which
+//! the reference synthesises its own excitation at those steps (the equal-accuracy
+//! comparison of `bench/reference/run.py --fine`).
+//! Run: `cargo run --release -p wec-time --example reference_inputs -- DIR [reps [fine]]`.
 
 use std::io::Write;
 
@@ -41,6 +46,10 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let dir = std::path::PathBuf::from(args.next().expect("usage: reference_inputs DIR [reps]"));
     let reps: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(5);
+    let fine: Vec<String> = args
+        .next()
+        .map(|s| s.split(',').map(|x| x.trim().to_string()).collect())
+        .unwrap_or_default();
     std::fs::create_dir_all(&dir).expect("create DIR");
     let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
     let mem = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
@@ -84,6 +93,23 @@ fn main() {
             &dir.join(format!("fe_{tag}.f64")),
             &res.series.excitation[0],
         );
+    }
+    for tag in &fine {
+        let dt: f64 = tag.parse().expect("a finer step [s]");
+        // The window of `wec` (that of the coarse steps).
+        let window = sim.memory_window();
+        let nw = (window / dt).round() as usize;
+        let times: Vec<f64> = (0..=nw).map(|k| k as f64 * dt).collect();
+        let g: Vec<f64> = mem.eval(&times).iter().map(|m| m[(0, 0)]).collect();
+        write_f64(&dir.join(format!("g_{tag}.f64")), &g);
+    }
+    if !fine.is_empty() {
+        let forces = wec_time::excitation::component_forces(&h, &wave);
+        let omega = wave.components().map_or(Vec::new(), |c| c.omega.clone());
+        let mut comp = omega.clone();
+        comp.extend(forces.iter().map(|f| f[0].norm()));
+        comp.extend(forces.iter().map(|f| f[0].arg()));
+        write_f64(&dir.join("components.f64"), &comp);
     }
     let a = &hyd.accumulators;
     let mass = Hydrodynamics::mass(&h)[(0, 0)] + mem.added_mass_infinite()[(0, 0)];
