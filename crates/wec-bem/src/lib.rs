@@ -39,7 +39,7 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// irregular-frequency lid, symmetry handling, default options. A change that only makes
 /// the solver faster and returns the same numbers (to the tests' tolerances of a pure
 /// reordering, ~1e-12 relative) need not bump it; when in doubt, bump.
-pub const SOLVER_REVISION: u32 = 1;
+pub const SOLVER_REVISION: u32 = 2;
 
 pub use error::BemError;
 pub use mesh::{Face, Mesh, Panel, Point};

@@ -99,6 +99,55 @@ pub fn source_integral(panel: &Panel, x: &Point) -> (f64, Point) {
     }
 }
 
+/// `(∫ dS/R, Ω)` over a flat panel in one pass, the two Rankine entries of the dense
+/// assembly (`S` and, for the double layer, the solid angle `Ω = ∫ z/R³ dS` of
+/// [`solid_angle`]), by the same rules as [`source_integral`] and the solver's far-field
+/// dipole: beyond [`ONE_POINT_RATIO`] panel radii the centroid rule for both
+/// (`A/R`, `A n·(x − c)/R³`); beyond [`GAUSS_RATIO`] the 2×2 Gauss rule `gauss2` (the
+/// panel's points and weights, as [`Panel::gauss_points`]`(2)`) for the potential and the
+/// exact `Ω`; nearer, the exact integrals with `Ω` evaluated once for both and no gradient.
+/// Returns the same numbers as `(source_integral(p, x).0, Ω)` up to the order of summation.
+pub fn source_and_solid_angle(panel: &Panel, gauss2: &[(Point, f64)], x: &Point) -> (f64, f64) {
+    let rv = x - panel.centroid;
+    let d2 = rv.norm_squared();
+    let n = panel.normal;
+    let z = n.dot(&rv);
+    let r1 = ONE_POINT_RATIO * panel.radius;
+    if d2 > r1 * r1 {
+        let d = d2.sqrt();
+        return (panel.area / d, panel.area * z / (d2 * d));
+    }
+    let omega = solid_angle(panel, x, z);
+    let rg = GAUSS_RATIO * panel.radius;
+    if d2 > rg * rg {
+        let phi = gauss2
+            .iter()
+            .map(|(p, w)| {
+                let r = x - p;
+                w / r.norm_squared().sqrt()
+            })
+            .sum();
+        return (phi, omega);
+    }
+    let v = panel.corners();
+    let m = v.len();
+    let r: [f64; 4] = std::array::from_fn(|k| if k < m { (x - v[k]).norm() } else { 0.0 });
+    let mut phi = 0.0;
+    for k in 0..m {
+        let (a, b) = (v[k], v[(k + 1) % m]);
+        let e = b - a;
+        let d = e.norm();
+        if d == 0.0 {
+            continue;
+        }
+        let nu = e.cross(&n) / d;
+        let s = r[k] + r[(k + 1) % m];
+        let denom = (s - d).max(1e-300);
+        phi += nu.dot(&(a - x)) * ((s + d) / denom).ln();
+    }
+    (phi - z * omega, omega)
+}
+
 /// A point source of weight `w` at `p`: `(w/R, −w (x − p)/R³)`.
 #[inline]
 fn point_source(p: &Point, w: f64, x: &Point) -> (f64, Point) {
@@ -216,6 +265,36 @@ mod tests {
         gb += gg;
         assert!((a - b).abs() < 1e-5 * b, "{a} vs {b}");
         assert!((ga - gb).norm() < 1e-4 * gb.norm());
+    }
+
+    /// The one-pass `(S, Ω)` equals the separate evaluations (the rules of
+    /// [`source_integral`] and the solver's far-field dipole) at every distance.
+    #[test]
+    fn one_pass_source_and_solid_angle_match_the_separate_rules() {
+        let p = quad();
+        let g2 = p.gauss_points(2);
+        for ratio in [0.0, 0.3, 1.0, 3.0, 4.9, 5.1, 10.0, 17.9, 18.1, 40.0] {
+            for dir in [Point::new(1.0, 0.0, 0.0), Point::new(0.3, 0.4, 0.866)] {
+                let x = p.centroid + dir.normalize() * ratio * p.radius;
+                let (a, o) = source_and_solid_angle(&p, &g2, &x);
+                let b = source_integral(&p, &x).0;
+                let rv = x - p.centroid;
+                let d = rv.norm();
+                let o_ref = if d > ONE_POINT_RATIO * p.radius {
+                    p.area * p.normal.dot(&rv) / (d * d * d)
+                } else {
+                    solid_angle(&p, &x, p.normal.dot(&rv))
+                };
+                assert!(
+                    (a - b).abs() <= 1e-14 * b.abs(),
+                    "ratio {ratio}: {a} vs {b}"
+                );
+                assert!(
+                    (o - o_ref).abs() <= 1e-14 * o_ref.abs().max(1e-300),
+                    "ratio {ratio}: {o} vs {o_ref}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -80,7 +80,6 @@ use crate::error::{require_positive, BemError};
 use crate::green::{DeepWaterGreen, FiniteDepthGreen};
 use crate::hydrostatics::{hydrostatics, rigid_body_mass, Hydrostatics};
 use crate::mesh::{Mesh, Panel, Point};
-use crate::rankine::source_integral;
 use crate::symmetry::{SymmetricMesh, Symmetry};
 
 /// One floating body: its wetted surface and what is known about its mass.
@@ -345,6 +344,40 @@ impl Geometry {
     }
 }
 
+/// CPU time of the calling thread [s] (Linux `/proc/thread-self/schedstat`; 0 elsewhere), for
+/// the `WEC_BEM_PROFILE` lines: on a shared machine wall times mislead.
+pub(crate) fn thread_cpu() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(0.0, |ns| ns * 1e-9)
+}
+
+/// CPU time of the whole process [s] (user + system, Linux `/proc/self/stat`, 10 ms ticks
+/// assumed; 0 elsewhere), for the `WEC_BEM_PROFILE` lines of phases run on several threads.
+pub(crate) fn process_cpu() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            // Fields after the command name in parentheses: utime and stime are 14 and 15.
+            let rest = &s[s.rfind(')')? + 2..];
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            Some((f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?) * 0.01)
+        })
+        .unwrap_or(0.0)
+}
+
+/// Whether `WEC_BEM_PROFILE` asks for per-phase profile lines on stderr.
+pub(crate) fn profiling() -> bool {
+    std::env::var_os("WEC_BEM_PROFILE").is_some()
+}
+
+/// One profile line on stderr (a full or closed stderr is ignored: eprintln! would panic).
+pub(crate) fn profile_line(s: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{s}");
+}
+
 /// Real Rankine matrices (image sign +1) per group element, reused at every frequency.
 struct RankineCache {
     s: Vec<Mat<f64>>,
@@ -517,6 +550,7 @@ pub fn solve_with_solver(
     }
 
     let t_start = Instant::now();
+    let c_start = process_cpu();
     // The deep-water tables of the Green function are built once per process (≈ 0.1 s).
     crate::green::deep::init_tables();
     let t_green = t_start.elapsed().as_secs_f64();
@@ -535,12 +569,17 @@ pub fn solve_with_solver(
         } else {
             0
         };
+    // In deep water the A(∞) Rankine matrices come out of the same pass over the exact
+    // integrals (direct term minus the mirror instead of plus).
+    let split = opts.infinite_frequency && opts.depth == Depth::Infinite;
+    let mut inf_cache = None;
     let backend = match aca {
-        None => Backend::Dense(rankine_matrices(
-            &geo,
-            &wave_images(opts.depth),
-            geo.nb + geo.nl,
-        )),
+        None => {
+            let (cache, minus) =
+                rankine_split(&geo, &wave_images(opts.depth), geo.nb + geo.nl, split);
+            inf_cache = minus;
+            Backend::Dense(cache)
+        }
         Some(aca) => {
             let st = compressed::Structure::new(&geo, geo.nb + geo.nl, &aca);
             check_memory_compressed(&geo, &st, concurrent, n_rhs)?;
@@ -555,6 +594,54 @@ pub fn solve_with_solver(
         }
     };
     let t_setup = t_start.elapsed().as_secs_f64() - t_green;
+    if profiling() {
+        profile_line(&format!(
+            "setup {t_setup:.4} s (process CPU {:.2} s, tables included)",
+            process_cpu() - c_start
+        ));
+    }
+
+    // The limits first (their matrices are freed before the frequencies' larger ones).
+    let t_limits = Instant::now();
+    let c_limits = process_cpu();
+    let added_mass_infinite = if opts.infinite_frequency {
+        Some(match (&backend, inf_cache.take()) {
+            (Backend::Dense(_), Some(cache)) => {
+                limit_added_mass_cached(&geo, &normals, &cache, opts.density)?
+            }
+            _ => limit_added_mass(
+                &geo,
+                &normals,
+                &infinite_frequency_images(opts.depth, 24),
+                opts.density,
+                aca,
+            )?,
+        })
+    } else {
+        None
+    };
+    let added_mass_zero = if opts.zero_frequency && opts.depth == Depth::Infinite {
+        // ω → 0 in deep water: the positive mirror, the Rankine part of every frequency.
+        Some(match &backend {
+            Backend::Dense(cache) => limit_added_mass_cached(&geo, &normals, cache, opts.density)?,
+            _ => limit_added_mass(
+                &geo,
+                &normals,
+                &wave_images(Depth::Infinite),
+                opts.density,
+                aca,
+            )?,
+        })
+    } else {
+        None
+    };
+    let t_limits = t_limits.elapsed().as_secs_f64();
+    if profiling() {
+        profile_line(&format!(
+            "limits {t_limits:.4} s (process CPU {:.2} s)",
+            process_cpu() - c_limits
+        ));
+    }
 
     let t0 = Instant::now();
     let par_inner = omega.len() < rayon::current_num_threads();
@@ -570,38 +657,11 @@ pub fn solve_with_solver(
         })
         .collect::<Result<_, _>>()?;
     let seconds_per_frequency = t0.elapsed().as_secs_f64() / omega.len() as f64;
-    let t_limits = Instant::now();
-
-    let added_mass_infinite = if opts.infinite_frequency {
-        let images = infinite_frequency_images(opts.depth, 24);
-        Some(limit_added_mass(
-            &geo,
-            &normals,
-            &images,
-            opts.density,
-            aca,
-        )?)
-    } else {
-        None
-    };
-    let added_mass_zero = if opts.zero_frequency && opts.depth == Depth::Infinite {
-        let images = wave_images(Depth::Infinite);
-        Some(limit_added_mass(
-            &geo,
-            &normals,
-            &images,
-            opts.density,
-            aca,
-        )?)
-    } else {
-        None
-    };
-
     let timing = Timing {
         green_tables: t_green,
         setup: t_setup,
         per_frequency: seconds_per_frequency,
-        limits: t_limits.elapsed().as_secs_f64(),
+        limits: t_limits,
         total: t_start.elapsed().as_secs_f64(),
     };
     assemble_results(
@@ -917,25 +977,6 @@ fn generalised_normals(geo: &Geometry, problem: &Problem, dofs: &[Dof]) -> Vec<V
         .collect()
 }
 
-/// `(∫ G dS, ∫ ∂G/∂n_ξ dS)` of the Rankine terms `1/|x − ξ| + Σ w/|x − ξ_img|` over panel
-/// `src` (with its image panels `imgs`) seen from `x`; `self_panel` drops the
-/// principal-value solid angle of the panel itself.
-#[inline]
-pub(crate) fn rankine_sum(
-    src: &Panel,
-    imgs: &[(Panel, f64)],
-    x: &Point,
-    self_panel: bool,
-) -> (f64, f64) {
-    let (mut s, _) = source_integral(src, x);
-    let mut d = if self_panel { 0.0 } else { solid_angle(src, x) };
-    for (p, w) in imgs {
-        s += w * source_integral(p, x).0;
-        d += w * solid_angle(p, x);
-    }
-    (s, d)
-}
-
 /// Solid angle of a panel seen from `x` (the double-layer integral `∫ ∂(1/r)/∂n_ξ dS`), by
 /// a point dipole far away.
 #[inline]
@@ -951,27 +992,72 @@ pub(crate) fn solid_angle(p: &Panel, x: &Point) -> f64 {
 
 /// Rankine matrices `(S_k, D_k)` (real) of every group element for the images `images`.
 fn rankine_matrices(geo: &Geometry, images: &[Image], rows: usize) -> RankineCache {
+    rankine_split(geo, images, rows, false).0
+}
+
+/// The Rankine matrices of [`rankine_matrices`]; with `split`, also `(S_k, D_k)` of the
+/// direct term minus the images (`1/|x − ξ| − Σ w/|x − ξ_img|`, first `nb` rows used): in deep
+/// water the image of the finite-frequency kernel is the `+1` free-surface mirror and that
+/// of `A(∞)` the `−1` mirror, so one pass over the exact integrals serves both. Each entry
+/// takes the potential and the solid angle of a panel and of its images in one pass
+/// ([`crate::rankine::source_and_solid_angle`], far-field Gauss points from [`Geometry`]).
+fn rankine_split(
+    geo: &Geometry,
+    images: &[Image],
+    rows: usize,
+    split: bool,
+) -> (RankineCache, Option<RankineCache>) {
+    use crate::rankine::source_and_solid_angle;
     let nb = geo.nb;
-    let parts: Vec<(Mat<f64>, Mat<f64>)> = (0..geo.order)
+    let parts: Vec<_> = (0..geo.order)
         .into_par_iter()
         .map(|k| {
             let mut s = Mat::<f64>::zeros(rows, nb);
             let mut d = Mat::<f64>::zeros(rows, nb);
+            let (mut s2, mut d2) = if split {
+                (Mat::<f64>::zeros(nb, nb), Mat::<f64>::zeros(nb, nb))
+            } else {
+                (Mat::<f64>::zeros(0, 0), Mat::<f64>::zeros(0, 0))
+            };
             for j in 0..nb {
                 let src = &geo.images[k][j];
-                let imgs: Vec<(Panel, f64)> =
-                    images.iter().map(|im| (im.panel(src), im.weight)).collect();
+                let g2 = &geo.gauss[k][j][1];
+                let imgs: Vec<(Panel, Vec<(Point, f64)>, f64)> = images
+                    .iter()
+                    .map(|im| {
+                        let pts = g2.iter().map(|&(q, w)| (im.point(&q), w)).collect();
+                        (im.panel(src), pts, im.weight)
+                    })
+                    .collect();
                 for (i, x) in geo.field[..rows].iter().enumerate() {
-                    let (sv, dv) = rankine_sum(src, &imgs, x, k == 0 && i == j);
-                    s[(i, j)] = sv;
-                    d[(i, j)] = dv;
+                    let (s0, mut d0) = source_and_solid_angle(src, g2, x);
+                    if k == 0 && i == j {
+                        d0 = 0.0; // principal value; the jump 2π is added by `assemble`
+                    }
+                    let (mut si, mut di) = (0.0, 0.0);
+                    for (p, pts, w) in &imgs {
+                        let (a, b) = source_and_solid_angle(p, pts, x);
+                        si += w * a;
+                        di += w * b;
+                    }
+                    s[(i, j)] = s0 + si;
+                    d[(i, j)] = d0 + di;
+                    if split && i < nb {
+                        s2[(i, j)] = s0 - si;
+                        d2[(i, j)] = d0 - di;
+                    }
                 }
             }
-            (s, d)
+            ((s, d), (s2, d2))
         })
         .collect();
-    let (s, d) = parts.into_iter().unzip();
-    RankineCache { s, d }
+    let (plus, minus): (Vec<_>, Vec<_>) = parts.into_iter().unzip();
+    let (s, d) = plus.into_iter().unzip();
+    let minus = split.then(|| {
+        let (s, d) = minus.into_iter().unzip();
+        RankineCache { s, d }
+    });
+    (RankineCache { s, d }, minus)
 }
 
 /// Gauss order (1, 2 or 3) for the wave term of a source panel of radius `rho` whose
@@ -1173,58 +1259,57 @@ fn assemble_plain_reciprocal(
 ) -> (Mat<C>, Mat<C>) {
     let nb = geo.nb;
     let p = &geo.images[0];
-    let mut s = Mat::<C>::zeros(nr, nb);
-    let mut d = Mat::<C>::zeros(nr, nb);
-    for j in 0..nb {
-        for i in 0..nr {
-            s[(i, j)] = C::new(rankine.s[0][(i, j)], 0.0);
-            d[(i, j)] = C::new(rankine.d[0][(i, j)], 0.0);
-        }
-    }
-    for j in 0..nb {
-        let src = &p[j];
-        for i in 0..nr {
-            let x = &geo.field[i];
-            let (mut sv, mut dv) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
-            let rho = if i < nb {
-                src.radius.max(p[i].radius)
-            } else {
-                src.radius
-            };
-            let order = wave_order(image_distance(x, &src.centroid), rho, kw);
-            if i < nb && i != j && order == 1 {
-                if i > j {
-                    continue; // filled from (j, i)
+    // `d` holds −D while it is accumulated (the sign of A = 2π I − D; negation is exact).
+    let mut s = Mat::<C>::from_fn(nr, nb, |i, j| C::new(rankine.s[0][(i, j)], 0.0));
+    let mut d = Mat::<C>::from_fn(nr, nb, |i, j| C::new(-rankine.d[0][(i, j)], 0.0));
+    // Tiles of TILE × TILE entries, so that the exchanged entries (j, i) written with (i, j)
+    // stay in cache (every entry still receives its one wave term, in any order).
+    const TILE: usize = 32;
+    for j0 in (0..nb).step_by(TILE) {
+        for i0 in (0..nr).step_by(TILE) {
+            for j in j0..(j0 + TILE).min(nb) {
+                let src = &p[j];
+                for i in i0..(i0 + TILE).min(nr) {
+                    let x = &geo.field[i];
+                    let (mut sv, mut dv) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+                    let rho = if i < nb {
+                        src.radius.max(p[i].radius)
+                    } else {
+                        src.radius
+                    };
+                    let order = wave_order(image_distance(x, &src.centroid), rho, kw);
+                    if i < nb && i != j && order == 1 {
+                        if i > j {
+                            continue; // filled from (j, i)
+                        }
+                        let c = &src.centroid;
+                        let (dx, dy) = (x.x - c.x, x.y - c.y);
+                        let r = (dx * dx + dy * dy).sqrt();
+                        let (fwd, exch) = wave_terms(kernel, r, x.z, c.z);
+                        accumulate(&fwd, dx, dy, r, src, src.area, &mut sv, &mut dv);
+                        let (mut sv2, mut dv2) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+                        accumulate(&exch, -dx, -dy, r, &p[i], p[i].area, &mut sv2, &mut dv2);
+                        s[(j, i)] += sv2;
+                        d[(j, i)] -= dv2;
+                    } else {
+                        add_wave(
+                            kernel,
+                            src,
+                            &geo.gauss[0][j][order - 1],
+                            x,
+                            &mut sv,
+                            &mut dv,
+                        );
+                    }
+                    s[(i, j)] += sv;
+                    d[(i, j)] -= dv;
                 }
-                let c = &src.centroid;
-                let (dx, dy) = (x.x - c.x, x.y - c.y);
-                let r = (dx * dx + dy * dy).sqrt();
-                let (fwd, exch) = wave_terms(kernel, r, x.z, c.z);
-                accumulate(&fwd, dx, dy, r, src, src.area, &mut sv, &mut dv);
-                let (mut sv2, mut dv2) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
-                accumulate(&exch, -dx, -dy, r, &p[i], p[i].area, &mut sv2, &mut dv2);
-                s[(j, i)] += sv2;
-                d[(j, i)] += dv2;
-            } else {
-                add_wave(
-                    kernel,
-                    src,
-                    &geo.gauss[0][j][order - 1],
-                    x,
-                    &mut sv,
-                    &mut dv,
-                );
             }
-            s[(i, j)] += sv;
-            d[(i, j)] += dv;
         }
     }
     // A = 2π I − D on the wetted rows, −D on the lid rows.
-    for j in 0..nb {
-        for i in 0..nr {
-            let v = d[(i, j)];
-            d[(i, j)] = if i == j { 2.0 * PI - v } else { -v };
-        }
+    for i in 0..nb {
+        d[(i, i)] += 2.0 * PI;
     }
     (s, d)
 }
@@ -1734,24 +1819,25 @@ fn solve_frequency(
     let phi = match backend {
         Backend::Dense(cache) => {
             let (proj, needed) = project(geo, &rhs);
-            let t0 = Instant::now();
+            let (t0, c0) = (Instant::now(), thread_cpu());
             let mats = assemble(geo, cache, &kernel, geo.nl > 0, par_inner);
-            let t1 = Instant::now();
+            let (t1, c1) = (Instant::now(), thread_cpu());
             let par = if par_inner { Par::rayon(0) } else { Par::Seq };
             let fac = factor_blocks(geo, mats, &needed, par)?;
-            let t2 = Instant::now();
+            let (t2, c2) = (Instant::now(), thread_cpu());
             let phi = fac.solve(geo, &proj);
-            let t3 = Instant::now();
+            let (t3, c3) = (Instant::now(), thread_cpu());
             if profile {
-                use std::io::Write;
-                // A profile line; a full or closed stderr is ignored (eprintln! would panic).
-                let _ = writeln!(
-                    std::io::stderr(),
-                    "omega {omega:.3} assemble {:?} factor {:?} solve {:?}",
+                profile_line(&format!(
+                    "omega {omega:.3} assemble {:?} factor {:?} solve {:?} (CPU of this thread: \
+                     {:.4} s, {:.4} s, {:.4} s)",
                     t1 - t0,
                     t2 - t1,
-                    t3 - t2
-                );
+                    t3 - t2,
+                    c1 - c0,
+                    c2 - c1,
+                    c3 - c2
+                ));
             }
             phi
         }
@@ -1849,6 +1935,91 @@ fn solve_frequency(
         diff,
         haskind,
     })
+}
+
+/// Added mass of a Rankine-only problem whose matrices are `cache` (first `nb` rows used):
+/// `A(∞)` from [`rankine_split`]'s second cache, `A(0)` in deep water from the first. Without
+/// symmetry in real arithmetic (the system is real: a real LU costs a quarter of a complex
+/// one); with symmetry through the complex character blocks.
+fn limit_added_mass_cached(
+    geo: &Geometry,
+    normals: &[Vec<f64>],
+    cache: &RankineCache,
+    rho: f64,
+) -> Result<DMatrix<f64>, BemError> {
+    let nd = normals.len();
+    let nf = geo.n_full();
+    let phi: Vec<Vec<f64>> = if geo.order == 1 {
+        let nb = geo.nb;
+        let (s, d) = (&cache.s[0], &cache.d[0]);
+        let mut a = Mat::<f64>::from_fn(nb, nb, |i, j| {
+            if i == j {
+                2.0 * PI - d[(i, j)]
+            } else {
+                -d[(i, j)]
+            }
+        });
+        if (0..nb).any(|j| (0..nb).any(|i| !a[(i, j)].is_finite())) {
+            return Err(BemError::Solver(
+                "non-finite influence coefficient (a collocation point on another panel?)".into(),
+            ));
+        }
+        let v = Mat::<f64>::from_fn(nb, nd, |i, r| normals[r][i]);
+        let mut b = s.subrows(0, nb) * &v;
+        let par = Par::rayon(0);
+        let mut perm = vec![0usize; nb];
+        let mut perm_inv = vec![0usize; nb];
+        {
+            let mut mem = faer::dyn_stack::MemBuffer::new(
+                factor::lu_in_place_scratch::<usize, f64>(nb, nb, par, Default::default()),
+            );
+            let stack = faer::dyn_stack::MemStack::new(&mut mem);
+            factor::lu_in_place(
+                a.as_mut(),
+                &mut perm,
+                &mut perm_inv,
+                par,
+                stack,
+                Default::default(),
+            );
+        }
+        let big = (0..nb).map(|i| a[(i, i)].abs()).fold(0.0, f64::max);
+        if (0..nb).any(|i| !(a[(i, i)].abs() > 1e-13 * big)) {
+            return Err(BemError::Solver("singular influence matrix".into()));
+        }
+        let perm = unsafe { faer::perm::PermRef::new_unchecked(&perm, &perm_inv, nb) };
+        let mut mem = faer::dyn_stack::MemBuffer::new(
+            lusolve::solve_in_place_scratch::<usize, f64>(nb, nd, Par::Seq),
+        );
+        let stack = faer::dyn_stack::MemStack::new(&mut mem);
+        lusolve::solve_in_place(a.as_ref(), a.as_ref(), perm, b.as_mut(), Par::Seq, stack);
+        // φ = −A⁻¹ S v.
+        (0..nd)
+            .map(|r| (0..nb).map(|i| -b[(i, r)]).collect())
+            .collect()
+    } else {
+        let rhs: Vec<Vec<C>> = normals
+            .iter()
+            .map(|n| n.iter().map(|&x| C::new(x, 0.0)).collect())
+            .collect();
+        let (proj, needed) = project(geo, &rhs);
+        let mats = assemble(geo, cache, &Kernel::Rankine, false, true);
+        let fac = factor_blocks(geo, mats, &needed, Par::rayon(0))?;
+        fac.solve(geo, &proj)
+            .into_iter()
+            .map(|p| p.into_iter().map(|z| z.re).collect())
+            .collect()
+    };
+    let mut a = DMatrix::zeros(nd, nd);
+    for j in 0..nd {
+        for i in 0..nd {
+            let v: f64 = (0..nf)
+                .map(|f| phi[j][f] * normals[i][f] * geo.full(f).0.area)
+                .sum();
+            a[(i, j)] = -rho * v;
+        }
+    }
+    Ok(a)
 }
 
 /// Added mass of a Rankine-only problem with the given images: `A(∞)`, `A(0)`, or the

@@ -381,3 +381,35 @@ fn logarithmic_singularity_at_the_origin() {
         }
     }
 }
+
+/// The residue factors `π e^V J0(R)`, `−π e^V J1(R)` that the fast path interpolates from its
+/// tables (same stencil as `F`) against the Bessel functions, over both tables' regions and
+/// across the far-field switch. 6-point Lagrange on steps 0.1 (Cartesian) and 0.05 × 1/64
+/// (polar): about 0.005 h^6 max|f^(6)| inside a cell, 0.02 h^6 in the one-sided edge cells,
+/// with |f^(6)| ≲ 1 for e^V and J0, J1 — below 3e-8 absolute (the function is ≤ π).
+#[test]
+fn tabulated_residue_factors_match_bessel_functions() {
+    let mut worst = (0.0_f64, 0.0_f64);
+    let mut n = 0;
+    for i in 0..=400 {
+        for j in 0..=200 {
+            let r = i as f64 * 0.0797 + 1e-3;
+            let v = -(j as f64 * 0.1613 + 1e-3);
+            if r.hypot(v) > 31.0 {
+                continue;
+            }
+            let w = wave_integral(r, v);
+            let ej0 = PI * v.exp() * puruspe::Jn(0, r);
+            let ej1 = -PI * v.exp() * puruspe::Jn(1, r);
+            worst.0 = worst.0.max((w.residue - ej0).abs());
+            worst.1 = worst.1.max((w.residue_r - ej1).abs());
+            assert!((w.residue_v - w.residue).abs() == 0.0);
+            n += 1;
+        }
+    }
+    println!(
+        "{n} points: worst |π e^V J0| error {:.2e}, |π e^V J1| {:.2e}",
+        worst.0, worst.1
+    );
+    assert!(worst.0 < 3e-8 && worst.1 < 3e-8, "{worst:?}");
+}

@@ -39,14 +39,19 @@
 //! * `D < 3`: polar table in `D` (step 0.05) and `t = tan(θ/2) = R/(D − V)` (step 1/64),
 //!   θ the angle from the downward vertical — `D` is a coordinate there, so the `D`-terms
 //!   of `G_s` are smooth;
-//! * `3 ≤ D ≤ 30`: Cartesian table in `R` and `−V` (step 0.1, 301 × 301 nodes);
+//! * `3 ≤ D ≤ 30`: Cartesian table in `R` and `−V` (step 0.1, 301 × 301 nodes), where `F`
+//!   and `F_R` are smooth themselves and are tabulated directly;
 //! * `D > 30`: the far-field expansion
 //!   `F = −π e^{V} Y0(R) − Σ_{n≥0} n! P_n(−V/D)/D^{n+1}`, optimally truncated (error
 //!   ~ e^{−D}); the oscillatory term is dropped for `R < 2`, where it is below 1e-13 and
 //!   its logarithm at R = 0 is spurious.
 //!
-//! Then `F = G_s − e^{V} J0 ln(D − V)`, `F_R = H_s + e^{V} J1 ln(D − V) − e^{V} J0 R/(D(D − V))`,
-//! `F_V = F + 1/D`; `J0(R)` and `J1(R)` are shared with the residue term.
+//! Then `F = G_s − e^{V} J0 ln(D − V)`, `F_R = H_s + e^{V} J1 ln(D − V) − e^{V} J0 R/(D(D − V))`
+//! (polar region), `F_V = F + 1/D`. Both tables also hold the smooth factors `e^{V} J0(R)`
+//! and `e^{V} J1(R)` of the logarithm and of the residue term, interpolated with the same
+//! stencil weights as `G_s` (one stencil for four values instead of two Bessel functions
+//! and an exponential per point; their interpolation error, ≲ 1e-8 absolute, is of the size
+//! of the table's own).
 //! Node values come from the one-dimensional integral representation
 //! `F = −π e^{V} Y0(R) − e^{V} ∫_0^∞ e^{−u}/√(R²+u²) du − ∫_0^{−V} e^{s+V}/√(R²+s²) ds`
 //! (obtained by integrating `∂_V(e^{−V}F) = e^{−V}/D` down from the free surface, with
@@ -56,9 +61,9 @@
 //!
 //! Accuracy (tests `green_deep`), errors relative to the local size of the function
 //! (`max(|F|, 1/D + π e^V √(2/(πR)))`, and `1/D²` instead of `1/D` for `F_R`):
-//! against the mpmath values of `tests/data/green_wave_deep.csv`, worst 1.7e-8 (F, F_V) and
-//! 2.1e-8 (F_R); against direct numerical integration of the `k`-integrals at 108 further
-//! points (R up to 400, V from −0.002 to −40), worst 1.7e-8 / 2.1e-8. Two fixture rows
+//! against the mpmath values of `tests/data/green_wave_deep.csv`, worst 1.5e-8 (F, F_V) and
+//! 1.6e-8 (F_R); against direct numerical integration of the `k`-integrals at 108 further
+//! points (R up to 400, V from −0.002 to −40), worst 1.2e-8 / 1.7e-8. Two fixture rows
 //! (R = 0.01, V = −4 and −8) are off by 7e-5 and 1.3e-8; direct integration confirms this
 //! module there (test `fixture_rows_near_axis_checked_by_direct_integration`).
 
@@ -115,10 +120,12 @@ const NC: usize = 301;
 const HC: f64 = D_FAR / (NC - 1) as f64;
 
 struct DeepTable {
-    /// `[G_s, H_s]` at polar node `(i_D, j_t)`, row-major in `i_D`.
-    polar: Vec<[f64; 2]>,
-    /// `[G_s, H_s]` at Cartesian node `(i_R, j_a)`, row-major in `i_R`.
-    cart: Vec<[f64; 2]>,
+    /// `[G_s, H_s, e^V J0(R), e^V J1(R)]` at polar node `(i_D, j_t)`, row-major in `i_D`.
+    polar: Vec<[f64; 4]>,
+    /// `[F, F_R, e^V J0(R), e^V J1(R)]` at Cartesian node `(i_R, j_a)`, row-major in `i_R`
+    /// (`F` itself is smooth where this table is used, `D ≥ 3`; the nodes within
+    /// 3·HC of the origin, never in a stencil of that region, hold `G_s`, `H_s`).
+    cart: Vec<[f64; 4]>,
 }
 
 static TABLE: OnceLock<DeepTable> = OnceLock::new();
@@ -134,23 +141,37 @@ pub fn init_tables() {
 }
 
 /// `[G_s, H_s]` from `(F, F_R)` at `(R, a)`.
-fn smooth_parts(r: f64, a: f64, f: f64, f_r: f64) -> [f64; 2] {
+fn smooth_parts(r: f64, a: f64, f: f64, f_r: f64) -> [f64; 4] {
     let d = (r * r + a * a).sqrt();
     let ea = (-a).exp();
     let lg = (d + a).ln();
     let j0 = bessel_j0(r);
     let j1 = bessel_j1(r);
     let t_over_d = if r == 0.0 { 0.0 } else { r / (d * (d + a)) };
-    [f + ea * j0 * lg, f_r - ea * j1 * lg + ea * j0 * t_over_d]
+    [
+        f + ea * j0 * lg,
+        f_r - ea * j1 * lg + ea * j0 * t_over_d,
+        ea * j0,
+        ea * j1,
+    ]
 }
 
-fn polar_node(i: usize, j: usize, gl: &Gl) -> [f64; 2] {
+/// A Cartesian node: `[F, F_R, e^V J0, e^V J1]` (or the smooth parts next to the origin).
+fn cart_node(r: f64, a: f64, f: f64, f_r: f64) -> [f64; 4] {
+    if r * r + a * a <= (3.0 * HC) * (3.0 * HC) {
+        return smooth_parts(r, a, f, f_r);
+    }
+    let ea = (-a).exp();
+    [f, f_r, ea * bessel_j0(r), ea * bessel_j1(r)]
+}
+
+fn polar_node(i: usize, j: usize, gl: &Gl) -> [f64; 4] {
     let d = i as f64 * HP_D;
     let t = j as f64 * HP_T;
     let sin_t = 2.0 * t / (1.0 + t * t);
     if i == 0 {
-        // Limits at the origin: G_s → ln 2 − γ, H_s → −sin θ.
-        return [std::f64::consts::LN_2 - EULER_GAMMA, -sin_t];
+        // Limits at the origin: G_s → ln 2 − γ, H_s → −sin θ, e^V J0 → 1, e^V J1 → 0.
+        return [std::f64::consts::LN_2 - EULER_GAMMA, -sin_t, 1.0, 0.0];
     }
     let cos_t = (1.0 - t * t) / (1.0 + t * t);
     let r = d * sin_t;
@@ -165,14 +186,14 @@ fn polar_node(i: usize, j: usize, gl: &Gl) -> [f64; 2] {
 
 /// One column `R = i·h` of the Cartesian table, by cumulative quadrature in `a` of
 /// `∂_V(e^{−V}F) = e^{−V}/D` (and of its `R`-derivative).
-fn cart_column(i: usize, gl: &Gl) -> Vec<[f64; 2]> {
+fn cart_column(i: usize, gl: &Gl) -> Vec<[f64; 4]> {
     let r = i as f64 * HC;
     let mut col = Vec::with_capacity(NC);
     if i == 0 {
-        col.push([0.0, 0.0]); // the origin: never used by a stencil
+        col.push([0.0; 4]); // the origin: never used by a stencil
         for j in 1..NC {
             let a = j as f64 * HC;
-            col.push(smooth_parts(0.0, a, f_on_axis(a), 0.0));
+            col.push(cart_node(0.0, a, f_on_axis(a), 0.0));
         }
         return col;
     }
@@ -204,7 +225,7 @@ fn cart_column(i: usize, gl: &Gl) -> Vec<[f64; 2]> {
         let d = (r * r + a * a).sqrt();
         let f = ea * (f0 - c0);
         let f_r = ea * (fr0 - c1 / r) + a / (r * d);
-        col.push(smooth_parts(r, a, f, f_r));
+        col.push(cart_node(r, a, f, f_r));
         a_prev = a;
     }
     col
@@ -212,14 +233,14 @@ fn cart_column(i: usize, gl: &Gl) -> Vec<[f64; 2]> {
 
 fn build_table() -> DeepTable {
     use rayon::prelude::*;
-    let polar: Vec<Vec<[f64; 2]>> = (0..NP_D)
+    let polar: Vec<Vec<[f64; 4]>> = (0..NP_D)
         .into_par_iter()
         .map(|i| {
             let gl = Gl::new(16);
             (0..NP_T).map(|j| polar_node(i, j, &gl)).collect()
         })
         .collect();
-    let cart: Vec<Vec<[f64; 2]>> = (0..NC)
+    let cart: Vec<Vec<[f64; 4]>> = (0..NC)
         .into_par_iter()
         .map(|i| cart_column(i, &Gl::new(16)))
         .collect();
@@ -321,7 +342,8 @@ pub fn wave_integral_quadrature(r: f64, v: f64) -> WaveIntegral {
 /// returns the first node index and the weights.
 #[inline(always)]
 fn stencil(x: f64, h: f64, n: usize) -> (usize, [f64; 6]) {
-    let u = x / h;
+    // A product instead of a division (`1/h` is a constant after inlining).
+    let u = x * (1.0 / h);
     let i = (u as usize).saturating_sub(2).min(n - 6);
     let s = u - i as f64;
     let d = [s, s - 1.0, s - 2.0, s - 3.0, s - 4.0, s - 5.0];
@@ -342,29 +364,31 @@ fn stencil(x: f64, h: f64, n: usize) -> (usize, [f64; 6]) {
     (i, w)
 }
 
+/// The four tabulated values at one point, from one 6 × 6 stencil (weights shared by all
+/// four; the inner loop is a 4-wide multiply-add).
 #[inline(always)]
 fn interpolate(
-    data: &[[f64; 2]],
+    data: &[[f64; 4]],
     (x, hx, nx): (f64, f64, usize),
     (y, hy, ny): (f64, f64, usize),
-) -> [f64; 2] {
+) -> [f64; 4] {
     let (i0, wx) = stencil(x, hx, nx);
     let (j0, wy) = stencil(y, hy, ny);
-    let mut g = 0.0;
-    let mut h = 0.0;
+    let mut out = [0.0; 4];
     for (k, wxk) in wx.iter().enumerate() {
         let base = (i0 + k) * ny + j0;
         let row = &data[base..base + 6];
-        let mut gk = 0.0;
-        let mut hk = 0.0;
+        let mut acc = [0.0; 4];
         for (l, wyl) in wy.iter().enumerate() {
-            gk += wyl * row[l][0];
-            hk += wyl * row[l][1];
+            for c in 0..4 {
+                acc[c] += wyl * row[l][c];
+            }
         }
-        g += wxk * gk;
-        h += wxk * hk;
+        for c in 0..4 {
+            out[c] += wxk * acc[c];
+        }
     }
-    [g, h]
+    out
 }
 
 /// Far-field expansion for `D > 30`.
@@ -418,11 +442,41 @@ fn far_field(r: f64, a: f64, d: f64, j0: f64, j1: f64) -> DeepEval {
     }
 }
 
-/// Fast evaluation of `F`, `F_R`, `F_V` and of `e^V J0(R)`, `e^V J1(R)`.
+/// Fast evaluation of `F`, `F_R`, `F_V` and of `e^V J0(R)`, `e^V J1(R)`: in the tables'
+/// region the last two are interpolated with the same stencil as `F` (no Bessel function
+/// or exponential evaluated; interpolation error ≲ 1e-8, like that of `F`, test
+/// `green_deep::tabulated_residue_factors_match_bessel_functions`).
 #[inline]
 pub(crate) fn eval_core(r: f64, v: f64) -> DeepEval {
     let r = r.abs();
-    eval_core_with(r, v, bessel_j0(r), bessel_j1(r))
+    let a = (-v).max(0.0);
+    let d = (r * r + a * a).sqrt();
+    if d > D_FAR || d == 0.0 {
+        return eval_core_with(r, v, bessel_j0(r), bessel_j1(r));
+    }
+    let tab = table();
+    if d < D_POLAR {
+        let t = r / (d + a);
+        let [g, h, ej0, ej1] = interpolate(&tab.polar, (d, HP_D, NP_D), (t, HP_T, NP_T));
+        let lg = (d + a).ln();
+        let f = g - ej0 * lg;
+        DeepEval {
+            f,
+            f_r: h + ej1 * lg - ej0 * t / d,
+            f_v: f + 1.0 / d,
+            ej0,
+            ej1,
+        }
+    } else {
+        let [f, f_r, ej0, ej1] = interpolate(&tab.cart, (r, HC, NC), (a, HC, NC));
+        DeepEval {
+            f,
+            f_r,
+            f_v: f + 1.0 / d,
+            ej0,
+            ej1,
+        }
+    }
 }
 
 /// As [`eval_core`], with `R ≥ 0` and the Bessel values `J0(R)`, `J1(R)` supplied by the
@@ -444,23 +498,30 @@ pub(crate) fn eval_core_with(r: f64, v: f64, j0: f64, j1: f64) -> DeepEval {
         };
     }
     let tab = table();
-    let t = r / (d + a);
-    let [g, h] = if d < D_POLAR {
-        interpolate(&tab.polar, (d, HP_D, NP_D), (t, HP_T, NP_T))
-    } else {
-        interpolate(&tab.cart, (r, HC, NC), (a, HC, NC))
-    };
     let ea = (-a).exp();
     let ej0 = ea * j0;
     let ej1 = ea * j1;
-    let lg = (d + a).ln();
-    let f = g - ej0 * lg;
-    DeepEval {
-        f,
-        f_r: h + ej1 * lg - ej0 * t / d,
-        f_v: f + 1.0 / d,
-        ej0,
-        ej1,
+    if d < D_POLAR {
+        let t = r / (d + a);
+        let [g, h, _, _] = interpolate(&tab.polar, (d, HP_D, NP_D), (t, HP_T, NP_T));
+        let lg = (d + a).ln();
+        let f = g - ej0 * lg;
+        DeepEval {
+            f,
+            f_r: h + ej1 * lg - ej0 * t / d,
+            f_v: f + 1.0 / d,
+            ej0,
+            ej1,
+        }
+    } else {
+        let [f, f_r, _, _] = interpolate(&tab.cart, (r, HC, NC), (a, HC, NC));
+        DeepEval {
+            f,
+            f_r,
+            f_v: f + 1.0 / d,
+            ej0,
+            ej1,
+        }
     }
 }
 
