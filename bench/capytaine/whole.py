@@ -81,6 +81,11 @@ def main():
     p.add_argument("--wec-only", default="136", help="--panels values run by wec only")
     p.add_argument("--threads", type=int, default=1, help="threads for both codes (0: defaults)")
     p.add_argument("--methods", default="indirect,direct")
+    p.add_argument("--wec-base", help="a second wec binary (e.g. the build before a change), run on "
+                   "the same meshes in the same run: rows 'wec bem (base)'")
+    p.add_argument("--mirror", action="store_true",
+                   help="also run wec on the same body with its two mirror planes "
+                        "(--symmetry mirror-xy, generated mesh): rows 'wec bem (mirror-xy)'")
     p.add_argument("--json", help="write all results to this file")
     a = p.parse_args()
 
@@ -116,22 +121,30 @@ def main():
                     r = json.loads(out.strip().splitlines()[-1])
                     r["peak_rss_kb"] = rss
                     rows.append(r)
-            wcmd = [wec, "bem", "--mesh", str(gdf), "--symmetry", "none", "--dofs", b["dof"],
-                    "--rotation-centre", b["centre"], "--omega", om, "--density", str(RHO),
-                    "--gravity", str(G), "--heading", "0", "--json"]
-            out, wall, cpu, rss = timed_v(wcmd, env)
-            v = json.loads(out)
-            t = v["timing"]
-            solver_s = t["total_s"] - t["green_tables_s"]
-            w = {"solver": "wec bem", "n_panels": v["n_panels"], "n_frequencies": len(v["omega"]),
-                 "wall_s": solver_s, "cpu_s": cpu * solver_s / max(wall, 1e-9),
-                 "per_frequency_s": t["per_frequency_s"], "process_wall_s": wall,
-                 "process_cpu_s": cpu, "peak_rss_kb": rss, "timing": t,
-                 "rows": [{"omega": om_i, "A": v["added_mass"][i][0][0],
-                           "B": v["radiation_damping"][i][0][0],
-                           "|Fe|": abs(complex(v["excitation_re"][i][0], v["excitation_im"][i][0]))}
-                          for i, om_i in enumerate(v["omega"])]}
-            rows.append(w)
+            def run_wec(binary, label, mesh_args):
+                wcmd = [binary, "bem"] + mesh_args + ["--dofs", b["dof"],
+                        "--rotation-centre", b["centre"], "--omega", om, "--density", str(RHO),
+                        "--gravity", str(G), "--heading", "0", "--json"]
+                out, wall, cpu, rss = timed_v(wcmd, env)
+                v = json.loads(out)
+                t = v["timing"]
+                solver_s = t["total_s"] - t["green_tables_s"]
+                return {"solver": label, "n_panels": v["n_panels"], "n_frequencies": len(v["omega"]),
+                        "wall_s": solver_s, "cpu_s": cpu * solver_s / max(wall, 1e-9),
+                        "per_frequency_s": t["per_frequency_s"], "process_wall_s": wall,
+                        "process_cpu_s": cpu, "peak_rss_kb": rss, "timing": t,
+                        "rows": [{"omega": om_i, "A": v["added_mass"][i][0][0],
+                                  "B": v["radiation_damping"][i][0][0],
+                                  "|Fe|": abs(complex(v["excitation_re"][i][0], v["excitation_im"][i][0]))}
+                                 for i, om_i in enumerate(v["omega"])]}
+
+            whole = ["--mesh", str(gdf), "--symmetry", "none"]
+            if a.wec_base:
+                rows.append(run_wec(a.wec_base, "wec bem (base)", whole))
+            if a.mirror:
+                rows.append(run_wec(wec, "wec bem (mirror-xy)",
+                                    b["gen"] + ["--panels", str(n), "--symmetry", "mirror-xy"]))
+            rows.append(run_wec(wec, "wec bem", whole))
             for r in rows:
                 r["body"], r["panels_arg"] = name, n
             results.append(rows)
@@ -164,12 +177,15 @@ def main():
     print("|---|---:|---|---:|---:|---|---|---:|---:|")
     for rows in results:
         capy = [r for r in rows if "method" in r]
+        base = [r for r in rows if r["solver"] == "wec bem (base)"]
         for r in rows:
             nf = r["n_frequencies"]
             sp = " / ".join(f"{c['wall_s'] / r['wall_s']:.1f}×" for c in capy)
             spc = " / ".join(f"{c['cpu_s'] / r['cpu_s']:.1f}×" for c in capy)
             e = err(r)
             name = r["solver"] + (f" ({r['method']})" if "method" in r else "")
+            if base and r["solver"] == "wec bem":
+                name += f" [CPU {base[0]['cpu_s'] / r['cpu_s']:.2f}× less than base]"
             rss = f"{r['peak_rss_kb'] / 1024:.0f}" if r.get("peak_rss_kb") else ""
             print(f"| {r['body']} | {r['n_panels']} | {name} | {r['wall_s'] / nf:.3f} | {r['cpu_s'] / nf:.3f} | "
                   f"{sp} | {spc} | {'reference' if e is None else f'{e:.3f}'} | {rss} |")

@@ -1259,11 +1259,14 @@ fn assemble_plain_reciprocal(
 ) -> (Mat<C>, Mat<C>) {
     let nb = geo.nb;
     let p = &geo.images[0];
-    // `d` holds −D while it is accumulated (the sign of A = 2π I − D; negation is exact).
-    let mut s = Mat::<C>::from_fn(nr, nb, |i, j| C::new(rankine.s[0][(i, j)], 0.0));
-    let mut d = Mat::<C>::from_fn(nr, nb, |i, j| C::new(-rankine.d[0][(i, j)], 0.0));
+    // Every entry is written once, its Rankine part plus its wave term, either at its own
+    // visit or, for a one-point pair, at the visit of the exchanged pair; `d` holds −D (the
+    // sign of A = 2π I − D; negation is exact).
+    let (rs, rd) = (&rankine.s[0], &rankine.d[0]);
+    let mut s = Mat::<C>::zeros(nr, nb);
+    let mut d = Mat::<C>::zeros(nr, nb);
     // Tiles of TILE × TILE entries, so that the exchanged entries (j, i) written with (i, j)
-    // stay in cache (every entry still receives its one wave term, in any order).
+    // stay in cache.
     const TILE: usize = 32;
     for j0 in (0..nb).step_by(TILE) {
         for i0 in (0..nr).step_by(TILE) {
@@ -1289,8 +1292,8 @@ fn assemble_plain_reciprocal(
                         accumulate(&fwd, dx, dy, r, src, src.area, &mut sv, &mut dv);
                         let (mut sv2, mut dv2) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
                         accumulate(&exch, -dx, -dy, r, &p[i], p[i].area, &mut sv2, &mut dv2);
-                        s[(j, i)] += sv2;
-                        d[(j, i)] -= dv2;
+                        s[(j, i)] = C::new(rs[(j, i)], 0.0) + sv2;
+                        d[(j, i)] = C::new(-rd[(j, i)], 0.0) - dv2;
                     } else {
                         add_wave(
                             kernel,
@@ -1301,8 +1304,8 @@ fn assemble_plain_reciprocal(
                             &mut dv,
                         );
                     }
-                    s[(i, j)] += sv;
-                    d[(i, j)] -= dv;
+                    s[(i, j)] = C::new(rs[(i, j)], 0.0) + sv;
+                    d[(i, j)] = C::new(-rd[(i, j)], 0.0) - dv;
                 }
             }
         }
