@@ -1022,7 +1022,7 @@ fn rankine_split(
             for j in 0..nb {
                 let src = &geo.images[k][j];
                 let g2 = &geo.gauss[k][j][1];
-                let imgs: Vec<(Panel, Vec<(Point, f64)>, f64)> = images
+                let imgs: Vec<(Panel, GaussRule, f64)> = images
                     .iter()
                     .map(|im| {
                         let pts = g2.iter().map(|&(q, w)| (im.point(&q), w)).collect();
