@@ -2022,17 +2022,42 @@ fn dense_weight_slopes(th: f64) -> (f64, f64, f64) {
 }
 
 /// Two dot products `Σ_k w_c[k] h[k]`, c = 0, 1 (kernels stored one after the other, each
-/// of length `h.len()`), four accumulators per kernel in a fixed summation order
-/// (vectorisable and bit-reproducible).
+/// of length `h.len()`), eight accumulators per kernel in a fixed summation order
+/// (vectorisable and bit-reproducible). On x86-64 CPUs with AVX the same arithmetic is
+/// compiled for 256-bit registers and chosen at run time: separate multiplies and adds (no
+/// fused multiply–add), so both paths round alike and give the same bits; AVX does two
+/// kernels' eight lanes in four registers, twice the throughput of the baseline SSE2.
 #[inline]
 fn dot2(w: &[f64], hv: &[f64]) -> (f64, f64) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the one requirement of calling a function compiled with
+            // `target_feature(enable = "avx")` is that the CPU has AVX, checked just above.
+            return unsafe { dot2_avx(w, hv) };
+        }
+    }
+    dot2_lanes(w, hv)
+}
+
+/// [`dot2`] compiled with AVX enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn dot2_avx(w: &[f64], hv: &[f64]) -> (f64, f64) {
+    dot2_lanes(w, hv)
+}
+
+/// The arithmetic of [`dot2`].
+#[inline(always)]
+fn dot2_lanes(w: &[f64], hv: &[f64]) -> (f64, f64) {
+    const L: usize = 8;
     let len = hv.len();
     let (w0, w1) = w.split_at(len);
-    let mut a = [[0.0f64; 4]; 2];
-    let ch = hv.chunks_exact(4);
+    let mut a = [[0.0f64; L]; 2];
+    let ch = hv.chunks_exact(L);
     let tail = ch.remainder();
-    for ((x, p), q) in ch.zip(w0.chunks_exact(4)).zip(w1.chunks_exact(4)) {
-        for l in 0..4 {
+    for ((x, p), q) in ch.zip(w0.chunks_exact(L)).zip(w1.chunks_exact(L)) {
+        for l in 0..L {
             a[0][l] += p[l] * x[l];
             a[1][l] += q[l] * x[l];
         }
@@ -2040,7 +2065,8 @@ fn dot2(w: &[f64], hv: &[f64]) -> (f64, f64) {
     let mut out = [0.0f64; 2];
     let k0 = len - tail.len();
     for c in 0..2 {
-        let mut s = (a[c][0] + a[c][1]) + (a[c][2] + a[c][3]);
+        let ac = &a[c];
+        let mut s = ((ac[0] + ac[4]) + (ac[1] + ac[5])) + ((ac[2] + ac[6]) + (ac[3] + ac[7]));
         let wc = &w[c * len..(c + 1) * len];
         for (k, x) in tail.iter().enumerate() {
             s += wc[k0 + k] * x;
@@ -2049,6 +2075,7 @@ fn dot2(w: &[f64], hv: &[f64]) -> (f64, f64) {
     }
     (out[0], out[1])
 }
+
 /// Largest number of multiply-adds of the radiation convolution of one run
 /// (`steps × window samples × 3 × active DOF pairs`): 10¹³, hours at a nanosecond each.
 pub const MAX_CONVOLUTION_WORK: f64 = 1e13;
