@@ -46,10 +46,13 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let dir = std::path::PathBuf::from(args.next().expect("usage: reference_inputs DIR [reps]"));
     let reps: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(5);
-    let fine: Vec<String> = args
-        .next()
-        .map(|s| s.split(',').map(|x| x.trim().to_string()).collect())
-        .unwrap_or_default();
+    let fine_arg = args.next();
+    let fine: Vec<String> = fine_arg
+        .iter()
+        .flat_map(|s| s.split(','))
+        .map(|x| x.trim().to_string())
+        .filter(|x| !x.is_empty())
+        .collect();
     std::fs::create_dir_all(&dir).expect("create DIR");
     let h = Hemisphere::new(5.0, 1025.0, 9.81).unwrap();
     let mem = MemoryFunctions::compute(&h, &MemoryOptions::default()).unwrap();
@@ -103,7 +106,7 @@ fn main() {
         let g: Vec<f64> = mem.eval(&times).iter().map(|m| m[(0, 0)]).collect();
         write_f64(&dir.join(format!("g_{tag}.f64")), &g);
     }
-    if !fine.is_empty() {
+    if fine_arg.is_some() {
         let forces = wec_time::excitation::component_forces(&h, &wave);
         let omega = wave.components().map_or(Vec::new(), |c| c.omega.clone());
         let mut comp = omega.clone();
