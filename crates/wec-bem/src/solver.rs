@@ -378,6 +378,37 @@ pub(crate) fn profile_line(s: &str) {
     let _ = writeln!(std::io::stderr(), "{s}");
 }
 
+/// Dense complex matrices kept between the frequencies one worker solves (the influence
+/// matrices and the LU copy of their square part): a fresh allocation of that size is
+/// zeroed page by page by the operating system (18 % of the CPU time of a 2156-panel run).
+/// Dropped with the frequency loop.
+#[derive(Default)]
+struct Workspace {
+    bufs: Vec<Mat<C>>,
+}
+
+impl Workspace {
+    /// A matrix of the given shape with unspecified contents (every entry is written by
+    /// the caller).
+    fn take(&mut self, rows: usize, cols: usize) -> Mat<C> {
+        match self
+            .bufs
+            .iter()
+            .position(|m| m.nrows() == rows && m.ncols() == cols)
+        {
+            Some(k) => self.bufs.swap_remove(k),
+            None => Mat::<C>::zeros(rows, cols),
+        }
+    }
+
+    /// Keep a matrix for the next frequency (at most four).
+    fn give(&mut self, m: Mat<C>) {
+        if self.bufs.len() < 4 && m.nrows() * m.ncols() > 0 {
+            self.bufs.push(m);
+        }
+    }
+}
+
 /// Real Rankine matrices (image sign +1) per group element, reused at every frequency.
 struct RankineCache {
     s: Vec<Mat<f64>>,
@@ -649,8 +680,8 @@ pub fn solve_with_solver(
     let total = omega.len();
     let per_freq: Vec<FreqResult> = omega
         .par_iter()
-        .map(|&w| {
-            let r = solve_frequency(&geo, &backend, &normals, &dofs, w, &opts, par_inner);
+        .map_init(Workspace::default, |ws, &w| {
+            let r = solve_frequency(&geo, &backend, &normals, &dofs, w, &opts, par_inner, ws);
             let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(k, total);
             r
@@ -1160,6 +1191,7 @@ fn assemble(
     kernel: &Kernel,
     with_lid: bool,
     parallel: bool,
+    ws: Option<&mut Workspace>,
 ) -> Vec<(Mat<C>, Mat<C>)> {
     let nb = geo.nb;
     let nr = if with_lid { nb + geo.nl } else { nb };
@@ -1177,7 +1209,9 @@ fn assemble(
     };
     let canonical = |k: usize, i: usize, j: usize| i < j || (i == j && k <= geo.inverse[k]);
     if let (Some(kw), 1, false) = (kw, geo.order, parallel) {
-        return vec![assemble_plain_reciprocal(geo, rankine, kernel, nr, kw)];
+        let mut own = Workspace::default();
+        let ws = ws.unwrap_or(&mut own);
+        return vec![assemble_plain_reciprocal(geo, rankine, kernel, nr, kw, ws)];
     }
     // Reciprocal table of one-point wave terms: forward and exchanged triples (kept small;
     // without symmetry and with few frequencies the plain path is used).
@@ -1256,6 +1290,7 @@ fn assemble_plain_reciprocal(
     kernel: &Kernel,
     nr: usize,
     kw: f64,
+    ws: &mut Workspace,
 ) -> (Mat<C>, Mat<C>) {
     let nb = geo.nb;
     let p = &geo.images[0];
@@ -1263,8 +1298,8 @@ fn assemble_plain_reciprocal(
     // visit or, for a one-point pair, at the visit of the exchanged pair; `d` holds −D (the
     // sign of A = 2π I − D; negation is exact).
     let (rs, rd) = (&rankine.s[0], &rankine.d[0]);
-    let mut s = Mat::<C>::zeros(nr, nb);
-    let mut d = Mat::<C>::zeros(nr, nb);
+    let mut s = ws.take(nr, nb);
+    let mut d = ws.take(nr, nb);
     // Tiles of TILE × TILE entries, so that the exchanged entries (j, i) written with (i, j)
     // stay in cache.
     const TILE: usize = 32;
@@ -1343,11 +1378,15 @@ struct LuLeastSquares {
 }
 
 impl LuLeastSquares {
-    fn new(a: &Mat<C>, par: Par) -> Option<LuLeastSquares> {
+    fn new(a: &Mat<C>, par: Par, ws: &mut Workspace) -> Option<LuLeastSquares> {
         let n = a.ncols();
         let m = a.nrows() - n;
-        let mut lu = a.subrows(0, n).to_owned();
-        let (p, pi) = lu_in_place_ratio(lu.as_mut(), par, 1e-9)?;
+        let mut lu = ws.take(n, n);
+        lu.copy_from(a.subrows(0, n));
+        let Some((p, pi)) = lu_in_place_ratio(lu.as_mut(), par, 1e-9) else {
+            ws.give(lu);
+            return None;
+        };
         // Z = A_B^{-H} A_L^H.
         let mut z = a.subrows(n, m).adjoint().to_owned();
         {
@@ -1420,16 +1459,24 @@ fn factor_blocks(
     mats: Vec<(Mat<C>, Mat<C>)>,
     needed: &[bool],
     par: Par,
+    ws: Option<&mut Workspace>,
 ) -> Result<Factored, BemError> {
     let order = geo.order;
-    let factor = |s: Mat<C>, mut a: Mat<C>, par: Par| -> Result<(BlockSolver, Mat<C>), BemError> {
+    let factor = |s: Mat<C>,
+                  mut a: Mat<C>,
+                  par: Par,
+                  ws: Option<&mut Workspace>|
+     -> Result<(BlockSolver, Mat<C>), BemError> {
         check_finite(&a)?;
         if a.nrows() == a.ncols() {
             let (p, pi) = lu_in_place(a.as_mut(), par)?;
             Ok((BlockSolver::Lu(a, p, pi), s))
         } else {
             if a.ncols() >= 48 {
-                if let Some(ls) = LuLeastSquares::new(&a, par) {
+                let mut own = Workspace::default();
+                let ws = ws.unwrap_or(&mut own);
+                if let Some(ls) = LuLeastSquares::new(&a, par, ws) {
+                    ws.give(a);
                     return Ok((BlockSolver::LuLs(Box::new(ls)), s));
                 }
             }
@@ -1446,7 +1493,7 @@ fn factor_blocks(
     if order == 1 {
         let (s, a) = mats.into_iter().next().expect("one element");
         return Ok(Factored {
-            blocks: vec![Some(factor(s, a, par)?)],
+            blocks: vec![Some(factor(s, a, par, ws)?)],
         });
     }
     let (nr, nb) = (mats[0].0.nrows(), mats[0].0.ncols());
@@ -1456,7 +1503,7 @@ fn factor_blocks(
         .into_par_iter()
         .zip(a_hat)
         .map(|(s, a)| match (s, a) {
-            (Some(s), Some(a)) => factor(s, a, Par::Seq).map(Some),
+            (Some(s), Some(a)) => factor(s, a, Par::Seq, None).map(Some),
             _ => Ok(None),
         })
         .collect::<Result<Vec<_>, BemError>>()?;
@@ -1579,6 +1626,18 @@ fn lu_in_place(mut a: MatMut<'_, C>, par: Par) -> Result<(Vec<usize>, Vec<usize>
 }
 
 impl Factored {
+    /// Hand the large matrices back to `ws` for the next frequency.
+    fn recycle(self, ws: &mut Workspace) {
+        for (solver, s) in self.blocks.into_iter().flatten() {
+            match solver {
+                BlockSolver::Lu(lu, _, _) => ws.give(lu),
+                BlockSolver::LuLs(ls) => ws.give(ls.lu),
+                BlockSolver::Qr(_) => {}
+            }
+            ws.give(s);
+        }
+    }
+
     /// Potentials on every full wetted panel for the projected normal velocities `proj`
     /// (from [`project`]): `φ_g = Σ_χ χ(g) φ̂_χ` (an inverse DFT for rotations).
     fn solve(&self, geo: &Geometry, proj: &[Mat<C>]) -> Vec<Vec<C>> {
@@ -1748,6 +1807,7 @@ impl Wave {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn solve_frequency(
     geo: &Geometry,
     backend: &Backend<'_>,
@@ -1756,6 +1816,7 @@ fn solve_frequency(
     omega: f64,
     opts: &SolverOptions,
     par_inner: bool,
+    ws: &mut Workspace,
 ) -> Result<FreqResult, BemError> {
     let g = opts.gravity;
     let rho = opts.density;
@@ -1823,12 +1884,13 @@ fn solve_frequency(
         Backend::Dense(cache) => {
             let (proj, needed) = project(geo, &rhs);
             let (t0, c0) = (Instant::now(), thread_cpu());
-            let mats = assemble(geo, cache, &kernel, geo.nl > 0, par_inner);
+            let mats = assemble(geo, cache, &kernel, geo.nl > 0, par_inner, Some(&mut *ws));
             let (t1, c1) = (Instant::now(), thread_cpu());
             let par = if par_inner { Par::rayon(0) } else { Par::Seq };
-            let fac = factor_blocks(geo, mats, &needed, par)?;
+            let fac = factor_blocks(geo, mats, &needed, par, Some(&mut *ws))?;
             let (t2, c2) = (Instant::now(), thread_cpu());
             let phi = fac.solve(geo, &proj);
+            fac.recycle(ws);
             let (t3, c3) = (Instant::now(), thread_cpu());
             if profile {
                 profile_line(&format!(
@@ -2006,8 +2068,8 @@ fn limit_added_mass_cached(
             .map(|n| n.iter().map(|&x| C::new(x, 0.0)).collect())
             .collect();
         let (proj, needed) = project(geo, &rhs);
-        let mats = assemble(geo, cache, &Kernel::Rankine, false, true);
-        let fac = factor_blocks(geo, mats, &needed, Par::rayon(0))?;
+        let mats = assemble(geo, cache, &Kernel::Rankine, false, true, None);
+        let fac = factor_blocks(geo, mats, &needed, Par::rayon(0), None)?;
         fac.solve(geo, &proj)
             .into_iter()
             .map(|p| p.into_iter().map(|z| z.re).collect())
@@ -2057,8 +2119,8 @@ fn limit_added_mass(
     } else {
         let (proj, needed) = project(geo, &rhs);
         let rankine = rankine_matrices(geo, images, geo.nb);
-        let mats = assemble(geo, &rankine, &Kernel::Rankine, false, true);
-        let fac = factor_blocks(geo, mats, &needed, Par::rayon(0))?;
+        let mats = assemble(geo, &rankine, &Kernel::Rankine, false, true, None);
+        let fac = factor_blocks(geo, mats, &needed, Par::rayon(0), None)?;
         fac.solve(geo, &proj)
     };
     let nd = normals.len();
