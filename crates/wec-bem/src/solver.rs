@@ -53,15 +53,16 @@
 //! a dense LU (faer, in place).
 //!
 //! # Large meshes without symmetry
-//! On request only ([`LinearSolver::Compressed`], `WEC_BEM_SOLVER=compressed`), the same
-//! matrices are stored as H-matrices with adaptive cross approximation and the system is
-//! solved by LSMR ([`crate::compressed`]): the same entries and the same least-squares
-//! problem, to the tolerances of [`AcaOptions`] (the tests compare both routes to 1e-4 on a
-//! barge, a thin flap and a hemisphere; measured differences are 1e-10–3e-8). A defect
-//! found on a thin flap (ACA blind to the coupling of the plate's two faces; 10–84 % off at
-//! 3 840 panels) is fixed by a sampled check of every low-rank block ([`crate::compressed`]).
-//! [`LinearSolver::Auto`] stays dense; a mesh whose dense solve exceeds the memory limit is
-//! refused, and the message names the compressed route.
+//! By default from [`COMPRESSED_MIN_PANELS`] panels ([`LinearSolver::Auto`]), or on request
+//! ([`LinearSolver::Compressed`], `WEC_BEM_SOLVER=compressed`), the same matrices are
+//! stored as H-matrices with adaptive cross approximation and the system is solved by LSMR
+//! ([`crate::compressed`]): the same entries and the same least-squares problem, to the
+//! tolerances of [`AcaOptions`] (the tests compare both routes to 1e-4 on a barge, a thin
+//! flap and a hemisphere; measured differences are 1e-10–3e-8). A defect found on a thin
+//! flap (ACA blind to the coupling of the plate's two faces; 10–84 % off at 3 840 panels)
+//! is fixed by a sampled check of every low-rank block ([`crate::compressed`]).
+//! [`LinearSolver::Auto`] also takes this route for a smaller mesh without symmetry whose
+//! dense solve would exceed the memory limit.
 
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -454,14 +455,18 @@ pub fn solve_with_progress(
     )
 }
 
-/// Smallest number of wetted panels (without symmetry) from which the refusal of a dense
-/// solve too large for the memory limit suggests the compressed iterative solver.
+/// Smallest number of wetted panels (without symmetry) from which [`LinearSolver::Auto`]
+/// takes the compressed route: from about there it is faster than the dense LU (measured
+/// with one thread, one frequency: a 3 068-panel barge 4.0 s of CPU against 6.2 s, a
+/// 2 912-panel flap 5.3 s against 5.9 s; docs/performance.md) and far smaller in memory.
 pub const COMPRESSED_MIN_PANELS: usize = 3000;
 
 /// The linear algebra of a solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinearSolver {
-    /// [`LinearSolver::Dense`]: the compressed route is taken only on request.
+    /// The compressed route for a problem without symmetry of at least
+    /// [`COMPRESSED_MIN_PANELS`] wetted panels, or whose dense solve would exceed the memory
+    /// limit; [`LinearSolver::Dense`] otherwise (and always with symmetry).
     Auto,
     /// Dense influence matrices, LU (least squares through LU + Woodbury, or QR, with a lid).
     Dense,
@@ -503,12 +508,17 @@ impl LinearSolver {
     }
 
     /// The tolerances of the compressed route for `problem`, or `None` for the dense one.
-    fn resolve(&self, problem: &Problem) -> Option<AcaOptions> {
+    /// `n_omega` frequencies (for the memory estimate of the dense route).
+    fn resolve(&self, problem: &Problem, n_omega: usize) -> Option<AcaOptions> {
         match *self {
             _ if problem.symmetry.order() != 1 => None,
             LinearSolver::Dense => None,
             LinearSolver::Compressed(o) => Some(o),
-            LinearSolver::Auto => None,
+            LinearSolver::Auto => {
+                let nb: usize = problem.bodies.iter().map(|b| b.mesh.n_panels()).sum();
+                (nb >= COMPRESSED_MIN_PANELS || check_memory(problem, n_omega).is_err())
+                    .then(AcaOptions::default)
+            }
         }
     }
 }
@@ -586,7 +596,7 @@ pub fn solve_with_solver(
     crate::green::deep::init_tables();
     let t_green = t_start.elapsed().as_secs_f64();
     check_above_sea_bed(problem, opts.depth)?;
-    let aca = solver.resolve(problem);
+    let aca = solver.resolve(problem, omega.len());
     let concurrent = omega.len().min(rayon::current_num_threads()).max(1);
     if aca.is_none() {
         check_memory(problem, omega.len())?;
@@ -779,9 +789,9 @@ fn check_memory(problem: &Problem, n_omega: usize) -> Result<(), BemError> {
         ),
         bytes,
         &format!(
-            "dense influence matrices, {concurrent} frequency solve(s) in parallel; meshes \
-             without symmetry of {COMPRESSED_MIN_PANELS} panels or more can be tried with the \
-             compressed solver, WEC_BEM_SOLVER=compressed"
+            "dense influence matrices, {concurrent} frequency solve(s) in parallel; without \
+             symmetry (symmetry none) the default solver takes the compressed route, which \
+             needs far less"
         ),
     )
     .map_err(|e| BemError::Resource(e.to_string()))
@@ -2316,5 +2326,39 @@ mod tests {
             ratio > 3.0,
             "convergence ratio {ratio} (h² gives 4): {errs:?}"
         );
+    }
+
+    /// [`LinearSolver::Auto`]: compressed for a mesh without symmetry from
+    /// [`COMPRESSED_MIN_PANELS`] panels, dense below it and with any symmetry; the explicit
+    /// choices are kept (compressed only without symmetry).
+    #[test]
+    fn auto_routes_by_size_and_symmetry() {
+        use crate::mesh::generate::rectangular_box;
+        let problem = |nx: usize, symmetry: Symmetry| {
+            let mesh = rectangular_box(10.0, 5.0, 2.0, nx, nx / 2, nx / 4).unwrap();
+            let mesh = crate::symmetry::SymmetricMesh::from_full(&mesh, symmetry)
+                .unwrap()
+                .part;
+            Problem {
+                bodies: vec![Body::new("barge", mesh)],
+                symmetry,
+            }
+        };
+        let (small, large) = (problem(24, Symmetry::None), problem(64, Symmetry::None));
+        let sym = problem(64, Symmetry::MirrorXY);
+        let n = |p: &Problem| p.bodies[0].mesh.n_panels();
+        assert!(n(&small) < COMPRESSED_MIN_PANELS && n(&large) >= COMPRESSED_MIN_PANELS);
+        let auto = LinearSolver::Auto;
+        assert_eq!(auto.resolve(&small, 1), None);
+        assert_eq!(auto.resolve(&large, 1), Some(AcaOptions::default()));
+        assert_eq!(auto.resolve(&sym, 1), None);
+        assert_eq!(LinearSolver::Dense.resolve(&large, 1), None);
+        let tight = AcaOptions {
+            aca_tolerance: 1e-8,
+            ..Default::default()
+        };
+        let comp = LinearSolver::Compressed(tight);
+        assert_eq!(comp.resolve(&small, 1), Some(tight));
+        assert_eq!(comp.resolve(&sym, 1), None);
     }
 }
