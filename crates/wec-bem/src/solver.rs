@@ -58,7 +58,7 @@
 //! stored as H-matrices with adaptive cross approximation and the system is solved by LSMR
 //! ([`crate::compressed`]): the same entries and the same least-squares problem, to the
 //! tolerances of [`AcaOptions`] (the tests compare both routes to 1e-4 on a barge, a thin
-//! flap and a hemisphere; measured differences are 1e-10–3e-8). A defect found on a thin
+//! flap and a hemisphere; measured differences are 1e-10–1.2e-7). A defect found on a thin
 //! flap (ACA blind to the coupling of the plate's two faces; 10–84 % off at 3 840 panels)
 //! is fixed by a sampled check of every low-rank block ([`crate::compressed`]).
 //! [`LinearSolver::Auto`] also takes this route for a smaller mesh without symmetry whose
