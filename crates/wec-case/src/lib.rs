@@ -26,6 +26,7 @@ pub mod model;
 pub mod run;
 pub mod single;
 pub mod stats;
+pub mod structured;
 pub mod summary;
 pub mod sweep;
 pub mod view;

@@ -513,3 +513,58 @@ fn tabulated_data_with_an_irregular_sea() {
     assert_eq!(r["control"]["harmonic_range"], serde_json::json!([1, 64]));
     assert!((num(&r["replay_ratio"]) - 1.0).abs() < 0.01);
 }
+
+/// Structured controllers through `wec freq` (issue 16, Build 2): `--control saturated-pi`
+/// under a force limit gives the best clipped PI law, below the optimum of the same limits (40
+/// harmonics) and within the limit; `--compare-controllers` lists every family with its fraction of the
+/// optimum, the optimum itself at 1; options of the optimum only are refused with exit 2.
+#[test]
+fn structured_controllers_and_comparison_table() {
+    let v = freq(&[
+        "--control",
+        "saturated-pi",
+        "--max-force",
+        "2e5",
+        "--harmonics",
+        "40",
+    ]);
+    let c = &v["control"];
+    assert_eq!(c["kind"], "saturated-pi");
+    assert_eq!(c["domain"], "time");
+    let p = num(&v["power"]);
+    let opt = num(&c["optimal_w"]);
+    assert!(p > 0.0 && p <= opt * (1.0 + 1e-3), "{p} vs {opt}");
+    assert!(num(&c["force_max_n"]) <= 2e5 * (1.0 + 1e-9));
+    assert!(num(&c["parameters"]["damping"]) > 0.0);
+    let t = freq(&[
+        "--control",
+        "optimal",
+        "--max-force",
+        "2e5",
+        "--compare-controllers",
+    ]);
+    let rows = t["controllers"].as_array().unwrap();
+    let kinds: Vec<&str> = rows.iter().map(|r| r["kind"].as_str().unwrap()).collect();
+    assert_eq!(
+        kinds,
+        [
+            "damping",
+            "pi",
+            "saturated-pi",
+            "latching",
+            "declutching",
+            "optimal"
+        ]
+    );
+    let last = rows.last().unwrap();
+    assert_eq!(num(&last["fraction_of_optimum"]), 1.0);
+    assert_eq!(num(&last["power_w"]), num(&t["power"]));
+    // The default 10 harmonics under-resolve the bang-bang optimum (86.4 kW with 40, 84.9
+    // with 10): the saturated PI law (86.3 kW) is above it (a warning says so).
+    let sat = rows.iter().find(|r| r["kind"] == "saturated-pi").unwrap();
+    assert!((num(&sat["power_w"]) / p - 1.0).abs() < 1e-3);
+    assert!(num(&sat["fraction_of_optimum"]) > 1.0);
+    let mut args: Vec<&str> = EX31.to_vec();
+    args.extend_from_slice(&["--control", "latching", "--max-force", "2e5", "--replay"]);
+    assert_error(&args, "--replay");
+}

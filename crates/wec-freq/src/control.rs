@@ -776,10 +776,15 @@ impl ControlProblem {
         let nt = table.len() / nh.max(1);
         (0..m)
             .map(|p| {
+                // Only the harmonics present (a linear law in a regular wave has one): the
+                // same sums in the same order, exact zeros left out.
+                let nz: Vec<usize> = (0..nh)
+                    .filter(|&k| amp[k][p] != Complex64::new(0.0, 0.0))
+                    .collect();
                 (0..nt)
                     .map(|j| {
                         let row = &table[j * nh..(j + 1) * nh];
-                        row.iter().zip(amp).map(|(e, a)| (a[p] * e).re).sum()
+                        nz.iter().map(|&k| (amp[k][p] * row[k]).re).sum()
                     })
                     .collect()
             })
@@ -814,6 +819,11 @@ impl ControlProblem {
     /// Warnings of the set-up (e.g. negative BEM damping clipped at a harmonic).
     pub fn warnings(&self) -> &[String] {
         &self.warnings
+    }
+
+    /// The limits of the problem.
+    pub fn limits(&self) -> &PtoLimits {
+        &self.limits
     }
 
     /// Number of harmonics in the basis (`K − k_first + 1`, [`Self::harmonic_range`]).

@@ -73,8 +73,16 @@ pub struct FreqArgs {
 pub struct ControlArgs {
     /// `optimal`: the PTO force that maximises the mean power under the limits (pseudo-spectral
     /// QP over one wave period; an irregular sea on a periodic grid), instead of a linear law.
+    /// `damping`, `pi`: the best linear law under the limits (frequency domain);
+    /// `saturated-pi`, `latching`, `declutching`: the best law of that family under the limits
+    /// (time-domain runs, a 2-D bounded search; seconds), each with its gap to the optimum.
     #[arg(long, value_enum)]
     pub control: Option<ControlKind>,
+    /// With `--control`: the best law of every controller family (damping, pi, saturated-pi,
+    /// latching, declutching) and the optimum under the same limits, as `controllers` in
+    /// --json and a table.
+    #[arg(long, requires = "control")]
+    pub compare_controllers: bool,
     /// Largest |PTO force| [N] (> 0), with `--control optimal`.
     #[arg(long, requires = "control", allow_hyphen_values = true)]
     pub max_force: Option<f64>,
@@ -107,6 +115,30 @@ pub struct ControlArgs {
 pub enum ControlKind {
     /// Pseudo-spectral optimal control under force, stroke and velocity limits.
     Optimal,
+    /// Damping only, u = -C v.
+    Damping,
+    /// Damping and stiffness, u = -C v - K y.
+    Pi,
+    /// PI clipped at the force limit (time domain).
+    SaturatedPi,
+    /// Damping with latching at the stops (time domain).
+    Latching,
+    /// Damping declutched on the return strokes (time domain).
+    Declutching,
+}
+
+impl ControlKind {
+    fn structured(self) -> wec_case::structured::ControllerKind {
+        use wec_case::structured::ControllerKind as K;
+        match self {
+            ControlKind::Optimal => K::Optimal,
+            ControlKind::Damping => K::Damping,
+            ControlKind::Pi => K::Pi,
+            ControlKind::SaturatedPi => K::SaturatedPi,
+            ControlKind::Latching => K::Latching,
+            ControlKind::Declutching => K::Declutching,
+        }
+    }
 }
 
 /// Library field names of the control settings and their flags.
@@ -233,7 +265,10 @@ fn controlled_case(
 /// Run `wec freq`.
 pub fn run(a: &FreqArgs) -> Result<Report> {
     let (mut case, body) = case(a)?;
-    if case.control.is_some() {
+    if let Some(kind) = a.control.control {
+        if kind != ControlKind::Optimal {
+            return structured(a, kind, &case, &body);
+        }
         return optimal(a, &mut case, &body);
     }
     if case.sea.is_regular() {
@@ -410,11 +445,160 @@ fn optimal(a: &FreqArgs, case: &mut wec_case::Case, body: &single::OneBody) -> R
         m.insert("spectrum".into(), json!(spectrum.describe()));
         m.insert("components".into(), json!(o.sea.len()));
     }
+    let mut warnings = o.warnings.clone();
+    if a.control.compare_controllers {
+        let cmp = compare_all(case)?;
+        text.push_str(&comparison_text(&cmp));
+        if let serde_json::Value::Object(m) = &mut json {
+            m.insert("controllers".into(), json!(cmp.controllers));
+        }
+        warnings.extend(cmp.warnings.into_iter().filter(|w| !o.warnings.contains(w)));
+    }
     let mut r = Report::new(json, text);
-    for w in &o.warnings {
+    for w in &warnings {
         r.warn(w.clone());
     }
     Ok(r)
+}
+
+fn compare_all(case: &wec_case::Case) -> Result<wec_case::structured::CaseComparison> {
+    wec_case::structured::compare_case(case, &wec_case::structured::ControllerKind::ALL)
+        .map_err(|e| flag_names(e, &CONTROL_FLAGS))
+        .context("--compare-controllers")
+}
+
+/// The table of `--compare-controllers`.
+fn comparison_text(c: &wec_case::structured::CaseComparison) -> String {
+    let mut s = String::from(
+        "controllers under the same limits (P, fraction of the optimum, parameters, largest |force|, |stroke|):\n",
+    );
+    for r in &c.controllers {
+        s.push_str(&format!(
+            "  {:13} P = {:.6e} W ({:.4}) {} |F| = {:.4e} N, |y| = {:.4} m [{} domain]\n",
+            r.kind.name(),
+            r.power_w,
+            r.fraction_of_optimum.unwrap_or(f64::NAN),
+            law_text(&r.parameters),
+            r.force_max_n,
+            r.stroke_max_m,
+            r.domain
+        ));
+    }
+    for k in &c.infeasible {
+        s.push_str(&format!("  {:13} no feasible law found\n", k.name()));
+    }
+    s
+}
+
+fn law_text(p: &wec_case::structured::LawParameters) -> String {
+    let mut v = Vec::new();
+    if let Some(c) = p.damping {
+        v.push(format!("C = {c:.4e} N s/m"));
+    }
+    if let Some(k) = p.stiffness {
+        v.push(format!("K = {k:.4e} N/m"));
+    }
+    if let Some(f) = p.release_force {
+        v.push(format!("F_r = {f:.4e} N"));
+    }
+    if let Some(x) = p.engage_within {
+        v.push(format!("x_on = {x:.4} m"));
+    }
+    if v.is_empty() {
+        "-".into()
+    } else {
+        v.join(", ")
+    }
+}
+
+/// `--control damping|pi|saturated-pi|latching|declutching`: the best law of the family
+/// under the limits and its gap to the optimum (`wec_case::structured`).
+fn structured(
+    a: &FreqArgs,
+    kind: ControlKind,
+    case: &wec_case::Case,
+    body: &single::OneBody,
+) -> Result<Report> {
+    for (given, flag) in [
+        (a.control.out.is_some(), "--out"),
+        (a.control.replay, "--replay"),
+    ] {
+        if given {
+            bail!("{flag} applies to --control optimal only");
+        }
+    }
+    let k = kind.structured();
+    let cmp = if a.control.compare_controllers {
+        compare_all(case)?
+    } else {
+        wec_case::structured::compare_case(case, &[k]).map_err(|e| flag_names(e, &CONTROL_FLAGS))?
+    };
+    let Some(r) = cmp.controllers.iter().find(|r| r.kind == k) else {
+        bail!(
+            "--control {}: no law of this family meets the limits (searched over its bounded parameters)",
+            k.name()
+        );
+    };
+    let flux = wec_case::run::wave_power(case);
+    let lim = case
+        .control
+        .as_ref()
+        .map(|c| c.options.limits.clone())
+        .unwrap_or_default();
+    let mut text = format!(
+        "{} control under the limits (best law found, {} evaluations in the {} domain)\n\
+         {}\n\
+         P = {:.6e} W = {:.4} of the optimum {:.6e} W, largest |force| = {:.6e} N, largest |stroke| = {:.6} m\n\
+         wave power = {flux:.6e} W/m, capture width = {:.4} m\n",
+        k.name(),
+        r.evaluations,
+        r.domain,
+        law_text(&r.parameters),
+        r.power_w,
+        r.fraction_of_optimum.unwrap_or(f64::NAN),
+        cmp.optimal.power_w,
+        r.force_max_n,
+        r.stroke_max_m,
+        r.power_w / flux,
+    );
+    if a.control.compare_controllers {
+        text.push_str(&comparison_text(&cmp));
+    }
+    let mut control = json!(r);
+    if let serde_json::Value::Object(m) = &mut control {
+        m.insert("optimal_w".into(), json!(cmp.optimal.power_w));
+        m.insert("max_force".into(), json!(lim.max_force));
+        m.insert("max_stroke".into(), json!(lim.max_stroke));
+        m.insert("max_velocity".into(), json!(lim.max_velocity));
+        m.insert("period_s".into(), json!(cmp.period_s));
+    }
+    let mut json = json!({
+        "radius": body.radius(),
+        "power": r.power_w,
+        "displacement_amplitude": r.stroke_max_m,
+        "stroke_max": r.stroke_max_m,
+        "capture_width": r.power_w / flux,
+        "wave_power_per_metre": flux,
+        "control": control,
+        "controllers": a.control.compare_controllers.then(|| json!(cmp.controllers)),
+        "inputs": {"body": body.describe(), "waves": a.waves.describe()},
+    });
+    if let (
+        serde_json::Value::Object(m),
+        SeaState::Regular {
+            omega, amplitude, ..
+        },
+    ) = (&mut json, &case.sea)
+    {
+        m.insert("period".into(), json!(std::f64::consts::TAU / omega));
+        m.insert("omega".into(), json!(omega));
+        m.insert("amplitude".into(), json!(amplitude));
+    }
+    let mut rep = Report::new(json, text);
+    for w in &cmp.warnings {
+        rep.warn(w.clone());
+    }
+    Ok(rep)
 }
 
 /// One period of an optimal control as CSV (header line, then one row per time).
