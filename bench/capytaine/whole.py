@@ -14,8 +14,11 @@ Bodies (deep water, rho = 1000, g = 9.81, head seas beta = 0):
 
 For each size both codes solve radiation of the DOF and diffraction at the same frequencies
 on the same .gdf mesh (exported by `wec bem --export-mesh`); `wec bem` runs with
-`--symmetry none` (the compressed iterative route above 3000 panels, dense below), Capytaine
-with its indirect and direct formulations. Sizes in `--wec-only` run `wec` only (the dense
+`--symmetry none` (the default route, dense; WEC_BEM_SOLVER=compressed in the environment
+for the compressed one), Capytaine with its indirect and direct formulations. `--wec-base`
+runs a second wec binary (a build before a change) on the same meshes in the same run;
+`--mirror` runs wec on the same body with its two mirror planes (`--symmetry mirror-xy`,
+the generated mesh, whose panels are those of the whole mesh). Sizes in `--wec-only` run `wec` only (the dense
 memory Capytaine would need, two complex N x N matrices, is printed). Timings: Capytaine's
 `solve_all` (warm-up excluded); wec's solver time without the one-off Green-function tables
 (`timing.total_s - timing.green_tables_s`, which includes its A(inf) solve), per frequency;

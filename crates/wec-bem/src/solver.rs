@@ -31,7 +31,10 @@
 //!   `Γ_i = iωρ ∫ (φ_I n_i − ψ_i ∂φ_I/∂n) dS` gives an independent estimate from the
 //!   radiation potentials ([`BemResults::haskind`]).
 //! * Limits: `ω → ∞` (`φ = 0` on z = 0: image with negative sign, no wave term) gives
-//!   `A(∞)`; `ω → 0` in deep water (`φ_z = 0`: positive image) gives `A(0)`.
+//!   `A(∞)`; `ω → 0` in deep water (`φ_z = 0`: positive image) gives `A(0)`. In deep water
+//!   both take their Rankine matrices from the one pass over the exact panel integrals that
+//!   serves every frequency (direct term minus or plus the mirror), and without symmetry
+//!   they are solved in real arithmetic.
 //!
 //! # Irregular frequencies
 //! At the eigenfrequencies of the interior (sloshing) problem — `ψ = 0` on the hull,
