@@ -1076,13 +1076,18 @@ impl<'a> Runner<'a> {
             let w = &c.w[p];
             let e = &c.ends[p];
             let hj = &self.hist[j][self.hpos..self.hpos + len];
-            let (a1, a2) = dot2(w, hj);
             self.htab[0][i] += e[0] * hj[0] + e[1] * hj[1] - e[2] * hj[nw] - e[3] * self.vold[j];
-            self.htab[1][i] += a1;
-            self.htab[2][i] += a2;
-            if i != j {
+            if i == j {
+                let (a1, a2) = dot2(w, hj);
+                self.htab[1][i] += a1;
+                self.htab[2][i] += a2;
+            } else {
                 let hi = &self.hist[i][self.hpos..self.hpos + len];
-                let (b1, b2) = dot2(w, hi);
+                // One pass over the kernel for both histories (the same sums as two
+                // `dot2` calls, the kernel loaded once).
+                let ((a1, a2), (b1, b2)) = dot2x2(w, hj, hi);
+                self.htab[1][i] += a1;
+                self.htab[2][i] += a2;
                 self.htab[0][j] +=
                     e[0] * hi[0] + e[1] * hi[1] - e[2] * hi[nw] - e[3] * self.vold[i];
                 self.htab[1][j] += b1;
@@ -2040,11 +2045,76 @@ fn dot2(w: &[f64], hv: &[f64]) -> (f64, f64) {
     dot2_lanes(w, hv)
 }
 
-/// [`dot2`] compiled with AVX enabled.
+/// [`dot2`] in AVX registers: lanes 0–3 and 4–7 of each kernel's eight accumulators in two
+/// 256-bit registers, the same multiplies and adds lane by lane as [`dot2_lanes`] (the
+/// compiler's own vectorisation of that loop interleaved the two kernels in 128-bit
+/// registers with shuffles), then the same final sums.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn dot2_avx(w: &[f64], hv: &[f64]) -> (f64, f64) {
-    dot2_lanes(w, hv)
+    let ((a, b), _) = dotn_avx::<1>(w, [hv, hv]);
+    (a, b)
+}
+
+/// [`dot2x2`] in AVX registers (as [`dot2_avx`], both histories in one pass).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn dot2x2_avx(w: &[f64], hv: &[f64], hu: &[f64]) -> ((f64, f64), (f64, f64)) {
+    dotn_avx::<2>(w, [hv, hu])
+}
+
+/// The two kernels of `w` against the first `H` (1 or 2) of the histories `h`, eight lanes
+/// per sum as [`dot2_lanes`] (same bits); the second result is zero when `H = 1`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn dotn_avx<const H: usize>(w: &[f64], h: [&[f64]; 2]) -> ((f64, f64), (f64, f64)) {
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+    };
+    const L: usize = 8;
+    let len = h[0].len();
+    assert!(w.len() >= 2 * len && h[1].len() == len);
+    let k0 = len - len % L;
+    let (w0, w1) = (&w[..len], &w[len..2 * len]);
+    // acc[hist][kernel][half]
+    let mut acc: [[[__m256d; 2]; 2]; 2] = [[[_mm256_setzero_pd(); 2]; 2]; 2];
+    let mut k = 0;
+    while k < k0 {
+        // SAFETY: k + 8 ≤ k0 ≤ len, the length of w0, w1 and every history (checked above).
+        unsafe {
+            let p0 = _mm256_loadu_pd(w0.as_ptr().add(k));
+            let p1 = _mm256_loadu_pd(w0.as_ptr().add(k + 4));
+            let q0 = _mm256_loadu_pd(w1.as_ptr().add(k));
+            let q1 = _mm256_loadu_pd(w1.as_ptr().add(k + 4));
+            for (hh, ah) in h.iter().zip(acc.iter_mut()).take(H) {
+                let x0 = _mm256_loadu_pd(hh.as_ptr().add(k));
+                let x1 = _mm256_loadu_pd(hh.as_ptr().add(k + 4));
+                ah[0][0] = _mm256_add_pd(ah[0][0], _mm256_mul_pd(p0, x0));
+                ah[0][1] = _mm256_add_pd(ah[0][1], _mm256_mul_pd(p1, x1));
+                ah[1][0] = _mm256_add_pd(ah[1][0], _mm256_mul_pd(q0, x0));
+                ah[1][1] = _mm256_add_pd(ah[1][1], _mm256_mul_pd(q1, x1));
+            }
+        }
+        k += L;
+    }
+    let mut out = [[0.0f64; 2]; 2];
+    for (hi, ah) in acc.iter().enumerate().take(H) {
+        for (c, ac2) in ah.iter().enumerate() {
+            let mut ac = [0.0f64; L];
+            // SAFETY: `ac` holds eight f64, two stores of four.
+            unsafe {
+                _mm256_storeu_pd(ac.as_mut_ptr(), ac2[0]);
+                _mm256_storeu_pd(ac.as_mut_ptr().add(4), ac2[1]);
+            }
+            let mut s = ((ac[0] + ac[4]) + (ac[1] + ac[5])) + ((ac[2] + ac[6]) + (ac[3] + ac[7]));
+            let wc = if c == 0 { w0 } else { w1 };
+            for j in k0..len {
+                s += wc[j] * h[hi][j];
+            }
+            out[hi][c] = s;
+        }
+    }
+    ((out[0][0], out[0][1]), (out[1][0], out[1][1]))
 }
 
 /// The arithmetic of [`dot2`].
@@ -2074,6 +2144,57 @@ fn dot2_lanes(w: &[f64], hv: &[f64]) -> (f64, f64) {
         out[c] = s;
     }
     (out[0], out[1])
+}
+
+/// [`dot2`] of one kernel pair against two histories `hv` and `hu` in one pass (the kernel
+/// is loaded once; each of the four sums is accumulated exactly as [`dot2`] does, so the
+/// results are the same bits as two calls).
+#[inline]
+fn dot2x2(w: &[f64], hv: &[f64], hu: &[f64]) -> ((f64, f64), (f64, f64)) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: as in `dot2`, the CPU's AVX support is checked just above.
+            return unsafe { dot2x2_avx(w, hv, hu) };
+        }
+    }
+    dot2x2_lanes(w, hv, hu)
+}
+
+/// The arithmetic of [`dot2x2`]: that of [`dot2_lanes`] for both histories at once.
+#[inline(always)]
+fn dot2x2_lanes(w: &[f64], hv: &[f64], hu: &[f64]) -> ((f64, f64), (f64, f64)) {
+    const L: usize = 8;
+    let len = hv.len();
+    debug_assert_eq!(hu.len(), len);
+    let (w0, w1) = w.split_at(len);
+    let mut a = [[0.0f64; L]; 4];
+    let k0 = len - len % L;
+    for (((x, y), p), q) in hv[..k0]
+        .chunks_exact(L)
+        .zip(hu[..k0].chunks_exact(L))
+        .zip(w0.chunks_exact(L))
+        .zip(w1.chunks_exact(L))
+    {
+        for l in 0..L {
+            a[0][l] += p[l] * x[l];
+            a[1][l] += q[l] * x[l];
+            a[2][l] += p[l] * y[l];
+            a[3][l] += q[l] * y[l];
+        }
+    }
+    let mut out = [0.0f64; 4];
+    for (c, o) in out.iter_mut().enumerate() {
+        let ac = &a[c];
+        let mut s = ((ac[0] + ac[4]) + (ac[1] + ac[5])) + ((ac[2] + ac[6]) + (ac[3] + ac[7]));
+        let wc = &w[(c % 2) * len..(c % 2 + 1) * len];
+        let h = if c < 2 { hv } else { hu };
+        for k in k0..len {
+            s += wc[k] * h[k];
+        }
+        *o = s;
+    }
+    ((out[0], out[1]), (out[2], out[3]))
 }
 
 /// Largest number of multiply-adds of the radiation convolution of one run
@@ -2117,4 +2238,35 @@ fn check_convolution_cost(
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod dot_tests {
+    use super::*;
+
+    /// The fused, the AVX and the baseline dot products give the same bits, for lengths with
+    /// and without a tail of fewer than eight samples.
+    #[test]
+    fn dot_paths_agree_bit_for_bit() {
+        for len in [1usize, 7, 8, 9, 421, 843] {
+            let f = |k: usize, a: f64| ((k as f64) * a).sin() * (1.0 + 1e-3 * k as f64);
+            let w: Vec<f64> = (0..2 * len).map(|k| f(k, 0.37)).collect();
+            let hv: Vec<f64> = (0..len).map(|k| f(k, 1.13)).collect();
+            let hu: Vec<f64> = (0..len).map(|k| f(k, 0.71) - 0.2).collect();
+            let a = dot2_lanes(&w, &hv);
+            let b = dot2_lanes(&w, &hu);
+            let bits = |p: (f64, f64)| (p.0.to_bits(), p.1.to_bits());
+            let (x, y) = dot2x2_lanes(&w, &hv, &hu);
+            assert_eq!((bits(x), bits(y)), (bits(a), bits(b)), "len {len}");
+            assert_eq!(bits(dot2(&w, &hv)), bits(a), "len {len}");
+            let (x, y) = dot2x2(&w, &hv, &hu);
+            assert_eq!((bits(x), bits(y)), (bits(a), bits(b)), "len {len}");
+            // A sum of a few terms, checked against the plain one to rounding.
+            let plain: f64 = hv.iter().zip(&w[..len]).map(|(x, y)| x * y).sum();
+            assert!(
+                (a.0 - plain).abs() <= 1e-12 * plain.abs().max(1.0),
+                "len {len}"
+            );
+        }
+    }
 }
