@@ -91,6 +91,26 @@ def test_freq_equals_wec_freq(wec_bin):
     assert ours.summary["bodies"]["body"]["heave_amplitude"] == cli["displacement_amplitude"]
 
 
+def test_freq_optimal_control_equals_wec_freq_control_optimal(wec_bin):
+    # Ex. 3.1 with a force and a stroke limit: both doors run the same case model (the case's
+    # [control], wec_case::run), so the numbers are equal, not close.
+    ours = wec.freq(radius=5, period=9, amplitude=1, control="optimal", max_force=2e5, max_stroke=0.8)
+    cli = cli_json(wec_bin, "freq", "--radius", "5", "--period", "9", "--amplitude", "1",
+                   "--control", "optimal", "--max-force", "2e5", "--max-stroke", "0.8")
+    assert ours.summary["ptos"]["pto"]["mean_power"] == cli["power"]
+    assert ours.summary["bodies"]["body"]["heave_amplitude"] == cli["displacement_amplitude"]
+    c = ours.summary["control"]
+    for k in ("objective_w", "force_max_n", "stroke_max_m", "iterations", "constraints_active"):
+        assert c[k] == cli["control"][k], k
+    # Both limits active (the optimum with 200 kN alone moves 0.98 m).
+    assert c["constraints_active"]["force"] and c["constraints_active"]["stroke"]
+    assert c["stroke_max_m"] == pytest.approx(0.8, rel=1e-6)
+    with pytest.raises(ValueError, match="max_force"):
+        wec.freq(radius=5, period=9, amplitude=1, control="optimal", max_force=-1.0)
+    with pytest.raises(ValueError, match="control"):
+        wec.freq(radius=5, period=9, amplitude=1, damping=4e5, max_force=2e5)
+
+
 def test_freq_reactive_optimum_is_the_axisymmetric_limit():
     rho, g, a_w, t = 1025.0, 9.81, 1.0, 9.0
     w = 2 * math.pi / t

@@ -304,7 +304,10 @@ def freq(*, radius: Optional[float] = None, hydro: Optional[PathLike] = None, mo
          omega_min: Optional[float] = None, omega_max: Optional[float] = None,
          components: Optional[int] = None, heading: float = 0.0,
          damping: Optional[float] = None, stiffness: float = 0.0,
-         optimize: Union[str, Sequence[str], None] = None) -> Result:
+         optimize: Union[str, Sequence[str], None] = None,
+         control: Optional[str] = None, max_force: Optional[float] = None,
+         max_stroke: Optional[float] = None, max_velocity: Optional[float] = None,
+         max_power: Optional[float] = None, harmonics: Optional[int] = None) -> Result:
     """One body in the frequency domain, as ``wec freq`` (through the same case model).
 
     Parameters
@@ -336,11 +339,21 @@ def freq(*, radius: Optional[float] = None, hydro: Optional[PathLike] = None, mo
         Linear PTO C [N s/m] and K [N/m].
     optimize : {"damping", "damping,stiffness"}, optional
         Optimal C (K fixed), or the reactive optimum (regular waves).
+    control : {"optimal"}, optional
+        The PTO force that maximises the mean power under the limits (pseudo-spectral
+        optimal control, as ``wec freq --control optimal``; the case's ``[control]``), instead
+        of a linear law: give no ``damping``, ``stiffness`` or ``optimize``.
+    max_force, max_stroke, max_velocity, max_power : float, optional
+        Limits of the optimal control: |force| [N], |stroke| [m], |velocity| [m/s],
+        |instantaneous power| [W].
+    harmonics : int, optional
+        Harmonics of the optimal control (default 10 for a regular wave).
 
     Returns
     -------
     Result
-        ``summary`` as ``wec run --json``; PTO ``"pto"``, body ``"body"``.
+        ``summary`` as ``wec run --json``; PTO ``"pto"``, body ``"body"``; with ``control``,
+        ``summary["control"]`` as ``wec freq --control optimal --json``'s ``control``.
     """
     return _single("frequency", locals(), {})
 
@@ -407,6 +420,15 @@ def _single(domain: str, a: Dict[str, Any], pto_keys: Dict[str, Any]) -> Result:
                             a["seed"], a["omega_min"], a["omega_max"], a["components"], a["heading"]),
             "analysis": {"domain": domain},
         }
+        if a.get("control") is not None:
+            ctl: Dict[str, Any] = {"kind": a["control"]}
+            for k in ("max_force", "max_stroke", "max_velocity", "max_power", "harmonics"):
+                if a.get(k) is not None:
+                    ctl[k] = a[k]
+            case["control"] = ctl
+        elif any(a.get(k) is not None for k in ("max_force", "max_stroke", "max_velocity", "max_power",
+                                                "harmonics")):
+            raise ValueError("max_force, max_stroke, max_velocity, max_power and harmonics need control=\"optimal\"")
         if domain == "time":
             an = case["analysis"]
             an.update({"duration": a["duration"], "dt": a["dt"], "ramp": a["ramp"],
