@@ -960,9 +960,18 @@ pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
             .collect()
     };
     let std_of = |v: &[f64]| std_dev(&after(v));
-    // Without recorded series (only the first and last samples), the solver's position
-    // statistics over every step after the ramp: the same samples as a full recording.
-    let recorded = t.len() > 2 || res.summary.steps < 2;
+    // The solver's position statistics over every step after the ramp, whenever the sea is
+    // irregular: a summary must not depend on what a door chose to record (every step, every
+    // k-th, only the ends — `wec run` records nothing without `csv`, Python keeps the series),
+    // and the moments cover every step. A regular wave's first harmonics (and a run too
+    // short for moments) use the recorded series, which every door then records alike.
+    let regular = matches!(case.sea, SeaState::Regular { .. });
+    let recorded = regular || res.summary.steps < 2;
+    if regular && t.len() <= 2 && res.summary.steps >= 2 {
+        return Err(CaseError::Invalid(
+            "the first harmonics of a regular wave need the recorded series".into(),
+        ));
+    }
     let moments = &res.summary.position_statistics;
     let std: Vec<f64> = (0..n)
         .map(|i| {
@@ -984,11 +993,6 @@ pub fn time_stats(case: &Case, run: &TimeRun) -> Result<Stats> {
             })
             .collect()
     };
-    if !recorded && matches!(case.sea, SeaState::Regular { .. }) {
-        return Err(CaseError::Invalid(
-            "the first harmonics of a regular wave need the recorded series".into(),
-        ));
-    }
     let (amplitude, phase_deg, stroke_amplitude) = match &case.sea {
         SeaState::Regular { omega, .. } => {
             let w = *omega;

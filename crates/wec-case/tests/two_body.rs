@@ -133,42 +133,67 @@ fn relative_hydraulic_pto_example() {
     assert!(r.stats.power[0] > 1e4, "{} W", r.stats.power[0]);
 }
 
-/// `wec run` without `[analysis] csv` records no series (issue 12): its statistics (standard
-/// deviations and 2σ amplitudes of the DOFs and of the relative stroke) come from the
-/// solver's position statistics over every step after the ramp, and equal those of the
-/// recorded series to round-off; the powers do not depend on what is recorded at all.
+/// `wec run` without `[analysis] csv` records no series (issue 12), Python keeps them: in an
+/// irregular sea the statistics (standard deviations and 2σ amplitudes of the DOFs and of the
+/// relative stroke) come from the solver's position statistics over every step after the
+/// ramp either way, so the two summaries are identical bit for bit; and those moments equal
+/// the statistics of the recorded series (every step) to round-off.
 #[test]
 fn rm3_hydraulic_statistics_without_series_equal_the_recorded_ones() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/rm3-hydraulic.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let text = text.replace("duration = 1200.0", "duration = 600.0\nramp = 20.0");
-    let run_with = |series: bool| {
+    let ramp = 20.0;
+    let case_with = |series: bool| {
         let mut case = parse(&path, &text).unwrap();
         if let wec_case::Domain::Time(ts) = &mut case.domain {
             *ts = ts.clone().with_series(series);
         }
-        run(&mut case, None).unwrap()
+        case
     };
-    let (full, bare) = (run_with(true), run_with(false));
-    let (sf, sb) = (&full.stats, &bare.stats);
-    assert_eq!(bare.time.as_ref().unwrap().result.series.len(), 2);
-    assert!(full.time.as_ref().unwrap().result.series.len() > 6000);
-    assert_eq!(sf.power, sb.power);
-    let close = |a: &[f64], b: &[f64], what: &str| {
-        assert_eq!(a.len(), b.len());
-        for (x, y) in a.iter().zip(b) {
-            assert!(*x > 0.0, "{what}: {x}");
-            assert!((x - y).abs() <= 1e-10 * x.abs(), "{what}: {x} vs {y}");
-        }
-    };
-    close(&sf.std, &sb.std, "std");
-    close(&sf.amplitude, &sb.amplitude, "amplitude");
-    close(&sf.stroke_std, &sb.stroke_std, "stroke std");
-    close(
-        &sf.stroke_amplitude,
-        &sb.stroke_amplitude,
-        "stroke amplitude",
+    let (mut case_full, mut case_bare) = (case_with(true), case_with(false));
+    let (full, bare) = (
+        run(&mut case_full, None).unwrap(),
+        run(&mut case_bare, None).unwrap(),
     );
+    let (sf, sb) = (&full.stats, &bare.stats);
+    let series = &full.time.as_ref().unwrap().result.series;
+    assert_eq!(bare.time.as_ref().unwrap().result.series.len(), 2);
+    assert!(series.len() > 6000);
+    // The summary does not depend on what was recorded.
+    assert_eq!(sf.power, sb.power);
+    assert_eq!(sf.std, sb.std);
+    assert_eq!(sf.amplitude, sb.amplitude);
+    assert_eq!(sf.stroke_std, sb.stroke_std);
+    assert_eq!(sf.stroke_amplitude, sb.stroke_amplitude);
+    // The moments against the recorded series, every step after the ramp.
+    let t = &series.time;
+    let std_after = |v: &[f64]| {
+        let x: Vec<f64> = t
+            .iter()
+            .zip(v)
+            .filter(|(&ti, _)| ti >= ramp - 1e-9)
+            .map(|(_, &x)| x)
+            .collect();
+        let m = x.iter().sum::<f64>() / x.len() as f64;
+        (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64).sqrt()
+    };
+    let close = |x: f64, y: f64, what: &str| {
+        assert!(x > 0.0, "{what}: {x}");
+        assert!((x - y).abs() <= 1e-10 * x.abs(), "{what}: {x} vs {y}");
+    };
+    for (i, s) in sf.std.iter().enumerate() {
+        close(*s, std_after(&series.position[i]), "std");
+        close(sf.amplitude[i], 2.0 * s, "amplitude");
+    }
+    let sys = &case_full.system;
+    for (p, s) in sf.stroke_std.iter().enumerate() {
+        let d = &sys.ptos[p].direction;
+        let stroke: Vec<f64> = (0..t.len())
+            .map(|k| (0..d.len()).map(|i| d[i] * series.position[i][k]).sum())
+            .collect();
+        close(*s, std_after(&stroke), "stroke std");
+    }
     let (xf, xb) = (&sf.extra[0], &sb.extra[0]);
     assert_eq!(xf.p1_mean_bar, xb.p1_mean_bar);
     assert_eq!(xf.events, xb.events);
