@@ -454,10 +454,21 @@ pub(crate) fn eval_core(r: f64, v: f64) -> DeepEval {
     if d > D_FAR || d == 0.0 {
         return eval_core_with(r, v, bessel_j0(r), bessel_j1(r));
     }
+    from_tables(r, a, d, None)
+}
+
+/// The tabulated part of [`eval_core`] and [`eval_core_with`] for `0 < d ≤ D_FAR`: the
+/// polar table near the origin (`d < D_POLAR`, its logarithmic singularity `e^V J0 ln(d + a)`
+/// taken out), the Cartesian one beyond. The residue factors `e^V J0`, `e^V J1` are the
+/// tables' own unless `given` (the caller's Bessel values; the same four-lane interpolation
+/// runs either way, so both routes cost the same and give the same `f`, `f_r` bits).
+#[inline(always)]
+fn from_tables(r: f64, a: f64, d: f64, given: Option<(f64, f64)>) -> DeepEval {
     let tab = table();
     if d < D_POLAR {
         let t = r / (d + a);
-        let [g, h, ej0, ej1] = interpolate(&tab.polar, (d, HP_D, NP_D), (t, HP_T, NP_T));
+        let [g, h, e0, e1] = interpolate(&tab.polar, (d, HP_D, NP_D), (t, HP_T, NP_T));
+        let (ej0, ej1) = given.unwrap_or((e0, e1));
         let lg = (d + a).ln();
         let f = g - ej0 * lg;
         DeepEval {
@@ -468,7 +479,8 @@ pub(crate) fn eval_core(r: f64, v: f64) -> DeepEval {
             ej1,
         }
     } else {
-        let [f, f_r, ej0, ej1] = interpolate(&tab.cart, (r, HC, NC), (a, HC, NC));
+        let [f, f_r, e0, e1] = interpolate(&tab.cart, (r, HC, NC), (a, HC, NC));
+        let (ej0, ej1) = given.unwrap_or((e0, e1));
         DeepEval {
             f,
             f_r,
@@ -497,32 +509,8 @@ pub(crate) fn eval_core_with(r: f64, v: f64, j0: f64, j1: f64) -> DeepEval {
             ej1: 0.0,
         };
     }
-    let tab = table();
     let ea = (-a).exp();
-    let ej0 = ea * j0;
-    let ej1 = ea * j1;
-    if d < D_POLAR {
-        let t = r / (d + a);
-        let [g, h, _, _] = interpolate(&tab.polar, (d, HP_D, NP_D), (t, HP_T, NP_T));
-        let lg = (d + a).ln();
-        let f = g - ej0 * lg;
-        DeepEval {
-            f,
-            f_r: h + ej1 * lg - ej0 * t / d,
-            f_v: f + 1.0 / d,
-            ej0,
-            ej1,
-        }
-    } else {
-        let [f, f_r, _, _] = interpolate(&tab.cart, (r, HC, NC), (a, HC, NC));
-        DeepEval {
-            f,
-            f_r,
-            f_v: f + 1.0 / d,
-            ej0,
-            ej1,
-        }
-    }
+    from_tables(r, a, d, Some((ea * j0, ea * j1)))
 }
 
 /// Fast evaluation of the dimensionless wave integral `F(R, V)`, its derivatives and the
