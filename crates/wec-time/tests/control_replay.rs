@@ -179,33 +179,8 @@ fn force_limited_optimum_beats_saturated_pi_grid() {
         let sat = Saturated::new(Box::new(inner), &[1.0], fmax).unwrap();
         sim.run(&sat).unwrap().summary.mean_pto_power
     };
-    // Grid around the unconstrained reactive law (C*, K*): C from C*/3 to 30 C*, K from
-    // 1.2 K* to −0.6 K* (K* < 0), then a finer grid around the best point.
     let (c_opt, k_opt) = dev.optimal_reactive(w, 0).unwrap();
-    let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
-    let (mut lc0, mut lc1) = ((c_opt / 3.0).ln(), (c_opt * 30.0).ln());
-    let (mut k0, mut k1) = (1.2 * k_opt, -0.6 * k_opt);
-    let n = 9;
-    let mut runs = 0;
-    for _round in 0..2 {
-        for i in 0..n {
-            let c = (lc0 + (lc1 - lc0) * i as f64 / (n - 1) as f64).exp();
-            for j in 0..n {
-                let k = k0 + (k1 - k0) * j as f64 / (n - 1) as f64;
-                let p = run(c, k);
-                runs += 1;
-                if p > best.0 {
-                    best = (p, c, k);
-                }
-            }
-        }
-        let dlc = (lc1 - lc0) / (n - 1) as f64;
-        let dk = (k1 - k0) / (n - 1) as f64;
-        lc0 = best.1.ln() - dlc;
-        lc1 = best.1.ln() + dlc;
-        k0 = best.2 - dk;
-        k1 = best.2 + dk;
-    }
+    let (best, runs) = grid_search_pi(c_opt, k_opt, 9, &run);
     eprintln!(
         "force limit {fmax:e} N: optimal {opt:.5e} W; saturated PI (TD grid, {runs} runs) \
          {:.5e} W at C = {:.4e}, K = {:.4e} ({:.1} % of optimal); linear PI {:.5e} W ({:.1} %); \
@@ -383,33 +358,8 @@ fn power_limited_optimum_beats_power_saturated_pi_grid_and_replays() {
             .summary
             .mean_pto_power
     };
-    // Grid around the unconstrained reactive law (C*, K*): C from C*/3 to 30 C*, K from
-    // 1.2 K* to −0.6 K* (K* < 0), then a finer grid around the best point.
     let (c_opt, k_opt) = dev.optimal_reactive(w, 0).unwrap();
-    let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
-    let (mut lc0, mut lc1) = ((c_opt / 3.0).ln(), (c_opt * 30.0).ln());
-    let (mut k0, mut k1) = (1.2 * k_opt, -0.6 * k_opt);
-    let n = 7;
-    let mut runs = 0;
-    for _round in 0..2 {
-        for i in 0..n {
-            let c = (lc0 + (lc1 - lc0) * i as f64 / (n - 1) as f64).exp();
-            for j in 0..n {
-                let k = k0 + (k1 - k0) * j as f64 / (n - 1) as f64;
-                let p = run(c, k);
-                runs += 1;
-                if p > best.0 {
-                    best = (p, c, k);
-                }
-            }
-        }
-        let dlc = (lc1 - lc0) / (n - 1) as f64;
-        let dk = (k1 - k0) / (n - 1) as f64;
-        lc0 = best.1.ln() - dlc;
-        lc1 = best.1.ln() + dlc;
-        k0 = best.2 - dk;
-        k1 = best.2 + dk;
-    }
+    let (best, runs) = grid_search_pi(c_opt, k_opt, 7, &run);
     let damper = run(dev.optimal_damping(w, 0).unwrap(), 0.0);
     let pto = PrescribedForcePto::from_control(&s, pr.pto_directions(), cfg.ramp).unwrap();
     let replay = sim.run(&pto).unwrap();
@@ -438,4 +388,40 @@ fn power_limited_optimum_beats_power_saturated_pi_grid_and_replays() {
         best.0
     );
     assert!((ratio - 1.0).abs() < 0.01, "{ratio}");
+}
+
+/// Brute-force search of a PI law (C, K) by mean power `run(C, K)`: an `n` × `n` grid around
+/// the unconstrained reactive law (C*, K*) — C from C*/3 to 30 C* (log-spaced), K from 1.2 K*
+/// to −0.6 K* (K* < 0) — then a second `n` × `n` grid one cell around the best point.
+/// Returns ((P, C, K) of the best, the number of runs).
+fn grid_search_pi(
+    c_opt: f64,
+    k_opt: f64,
+    n: usize,
+    mut run: impl FnMut(f64, f64) -> f64,
+) -> ((f64, f64, f64), usize) {
+    let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
+    let (mut lc0, mut lc1) = ((c_opt / 3.0).ln(), (c_opt * 30.0).ln());
+    let (mut k0, mut k1) = (1.2 * k_opt, -0.6 * k_opt);
+    let mut runs = 0;
+    for _round in 0..2 {
+        for i in 0..n {
+            let c = (lc0 + (lc1 - lc0) * i as f64 / (n - 1) as f64).exp();
+            for j in 0..n {
+                let k = k0 + (k1 - k0) * j as f64 / (n - 1) as f64;
+                let p = run(c, k);
+                runs += 1;
+                if p > best.0 {
+                    best = (p, c, k);
+                }
+            }
+        }
+        let dlc = (lc1 - lc0) / (n - 1) as f64;
+        let dk = (k1 - k0) / (n - 1) as f64;
+        lc0 = best.1.ln() - dlc;
+        lc1 = best.1.ln() + dlc;
+        k0 = best.2 - dk;
+        k1 = best.2 + dk;
+    }
+    (best, runs)
 }

@@ -428,17 +428,7 @@ fn optimal(a: &FreqArgs, case: &mut wec_case::Case, body: &single::OneBody) -> R
         "out": a.control.out.as_ref().map(|p| p.display().to_string()),
         "inputs": {"body": body.describe(), "waves": a.waves.describe()},
     });
-    if let (
-        serde_json::Value::Object(m),
-        SeaState::Regular {
-            omega, amplitude, ..
-        },
-    ) = (&mut json, &case.sea)
-    {
-        m.insert("period".into(), json!(std::f64::consts::TAU / omega));
-        m.insert("omega".into(), json!(omega));
-        m.insert("amplitude".into(), json!(amplitude));
-    }
+    insert_regular_wave(&mut json, &case.sea);
     if let (serde_json::Value::Object(m), SeaState::Irregular { spectrum, .. }) =
         (&mut json, &case.sea)
     {
@@ -583,17 +573,7 @@ fn structured(
         "controllers": a.control.compare_controllers.then(|| json!(cmp.controllers)),
         "inputs": {"body": body.describe(), "waves": a.waves.describe()},
     });
-    if let (
-        serde_json::Value::Object(m),
-        SeaState::Regular {
-            omega, amplitude, ..
-        },
-    ) = (&mut json, &case.sea)
-    {
-        m.insert("period".into(), json!(std::f64::consts::TAU / omega));
-        m.insert("omega".into(), json!(omega));
-        m.insert("amplitude".into(), json!(amplitude));
-    }
+    insert_regular_wave(&mut json, &case.sea);
     let mut rep = Report::new(json, text);
     for w in &cmp.warnings {
         rep.warn(w.clone());
@@ -660,4 +640,19 @@ fn irregular(a: &FreqArgs, case: &wec_case::Case, body: &single::OneBody) -> Res
         }),
         text,
     ))
+}
+
+/// The `period`, `omega` and `amplitude` keys of a regular wave, added to a JSON object.
+fn insert_regular_wave(json: &mut serde_json::Value, sea: &SeaState) {
+    if let (
+        serde_json::Value::Object(m),
+        SeaState::Regular {
+            omega, amplitude, ..
+        },
+    ) = (json, sea)
+    {
+        m.insert("period".into(), json!(std::f64::consts::TAU / omega));
+        m.insert("omega".into(), json!(omega));
+        m.insert("amplitude".into(), json!(amplitude));
+    }
 }

@@ -793,20 +793,22 @@ fn netcdf_classic_target() -> Target {
         name: "netcdf-classic",
         seeds,
         kind: Kind::BinaryBe,
-        run: Box::new(
-            move |input: &[u8]| match wec_hydro::formats::netcdf::read_capytaine_nc_bytes(
-                input.to_vec(),
-                "fuzz.nc",
-            )
-            .and_then(|d| wec_hydro::validate::check_data(&d).map(|_| d))
-            {
-                Ok(d) => {
-                    post_checks(&d, input);
-                    true
-                }
-                Err(_) => false,
-            },
-        ),
+        run: Box::new(capytaine_nc_run),
+    }
+}
+
+/// One input of the NetCDF targets (classic and NetCDF-4 share the reader): the reader and
+/// `check_data`, as `read_capytaine_nc` runs them, without its panic guard; accepted data
+/// also go to [`post_checks`].
+fn capytaine_nc_run(input: &[u8]) -> bool {
+    match wec_hydro::formats::netcdf::read_capytaine_nc_bytes(input.to_vec(), "fuzz.nc")
+        .and_then(|d| wec_hydro::validate::check_data(&d).map(|_| d))
+    {
+        Ok(d) => {
+            post_checks(&d, input);
+            true
+        }
+        Err(_) => false,
     }
 }
 
@@ -819,20 +821,7 @@ fn netcdf4_target() -> Target {
         name: "netcdf4",
         seeds: vec![real],
         kind: Kind::BinaryLe,
-        run: Box::new(
-            move |input: &[u8]| match wec_hydro::formats::netcdf::read_capytaine_nc_bytes(
-                input.to_vec(),
-                "fuzz.nc",
-            )
-            .and_then(|d| wec_hydro::validate::check_data(&d).map(|_| d))
-            {
-                Ok(d) => {
-                    post_checks(&d, input);
-                    true
-                }
-                Err(_) => false,
-            },
-        ),
+        run: Box::new(capytaine_nc_run),
     }
 }
 
